@@ -1,0 +1,55 @@
+"""Orthogonal-function bases for the uncertainty estimator, eqs. (14)-(16).
+
+A basis maps time t [s] to the regressor Psi(t) of length m + 1 (shared by
+all joints, paper-notes "Symbols and shapes"). The paper uses Legendre
+polynomials zeta_0..zeta_m of x = sin(omega0 t), which maps [0, inf) into
+[-1, 1]. New bases subclass :class:`Basis` and register in :data:`BASES`.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+
+class Basis(ABC):
+    """Psi(t) in R^(m+1)."""
+
+    def __init__(self, terms: int, omega0: float):
+        if terms < 0:
+            raise ValueError(f"terms must be >= 0, got {terms}")
+        self.m = int(terms)
+        self.omega0 = float(omega0)
+        self.size = self.m + 1
+
+    @abstractmethod
+    def evaluate(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
+        """Psi(t), shape (m + 1,)."""
+
+
+def legendre(x: float, m: int, out: np.ndarray | None = None) -> np.ndarray:
+    """zeta_0(x) .. zeta_m(x) by Bonnet's recurrence, eq. (14):
+    (i + 1) zeta_{i+1} = (2i + 1) x zeta_i - i zeta_{i-1}, zeta_0 = 1, zeta_1 = x."""
+    z = np.empty(m + 1) if out is None else out
+    z[0] = 1.0
+    if m >= 1:
+        z[1] = x
+    for i in range(1, m):
+        z[i + 1] = ((2 * i + 1) * x * z[i] - i * z[i - 1]) / (i + 1)
+    return z
+
+
+class Legendre(Basis):
+    """Legendre polynomials of x = sin(omega0 t) (Section III)."""
+
+    def evaluate(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
+        return legendre(np.sin(self.omega0 * t), self.m, out)
+
+
+BASES: dict[str, type[Basis]] = {"legendre": Legendre}
+
+
+def make_basis(name: str, terms: int, omega0: float) -> Basis:
+    """The basis registered as ``name``."""
+    return BASES[name](terms, omega0)

@@ -1,0 +1,399 @@
+"""Configuration schema (pydantic) and YAML loading with ``--set`` overrides.
+
+A config is a YAML file with the sections ``robot``, ``motors``,
+``controller``, ``trajectory``, ``disturbance``, ``initial``, ``simulation``,
+``metrics`` and ``output``. Every per-joint value accepts a scalar (the same
+for every joint) or a list of length n; lengths are checked when the robot is
+known (:func:`per_joint`). Unknown keys are errors with a did-you-mean.
+Controller gains are validated by the controller's own parameter model
+(:mod:`voltage_asmc.controllers`), so a new controller brings its own schema.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import ConfigError
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+PerJoint = float | list[float]
+PerJointPositive = Positive | list[Positive]
+PerJointNonNegative = NonNegative | list[NonNegative]
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class RobotConfig(_Section):
+    """``robot:``: a URDF file or an example-robot-data name, and the actuated joints."""
+
+    urdf: str | None = None
+    example_robot_data: str | None = None
+    joints: list[str] | None = None
+    locked: dict[str, float] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _one_source(self) -> RobotConfig:
+        if (self.urdf is None) == (self.example_robot_data is None):
+            raise ValueError("give exactly one of 'urdf: PATH' or 'example_robot_data: NAME'")
+        return self
+
+
+class MotorsConfig(_Section):
+    """``motors:``: DC-motor constants, eqs. (2)-(3). Scalar or one value per joint."""
+
+    R: PerJointPositive = 1.26  # armature resistance [ohm]
+    L: PerJointPositive = 0.001  # armature inductance [H]
+    Km: PerJointPositive = 0.26  # torque / back-EMF constant [N m/A] = [V s/rad]
+    Jm: PerJointNonNegative = 0.0002  # rotor inertia [kg m^2]
+    Bm: PerJointNonNegative = 0.001  # rotor viscous friction [N m s/rad]
+    r: PerJointPositive = 0.01  # gear ratio, joint speed / motor speed [-]
+    U_max: PerJointPositive = 40.0  # voltage limit [V]
+
+
+class ControllerConfig(BaseModel):
+    """``controller:``: ``type`` picks a registered controller; the other keys
+    are that controller's gains, validated by its own parameter model."""
+
+    model_config = ConfigDict(extra="allow")
+    type: str = "asmc"
+
+
+class CosineTrajectory(_Section):
+    """Eq. (31): q_d = offset + A (1 - cos(2 pi t / T))."""
+
+    type: Literal["cosine"] = "cosine"
+    amplitude: PerJoint = 0.6  # A [rad or m]
+    period: PerJointPositive = 28.0  # T [s]
+    offset: PerJoint = 0.0  # [rad or m]
+
+
+class NoDisturbance(_Section):
+    type: Literal["none"]
+
+
+class PulseDisturbance(_Section):
+    """Rectangular pulse of ``amplitude`` [V] from ``start`` for ``width`` [s],
+    repeated every ``period`` [s] if given."""
+
+    type: Literal["pulse"]
+    amplitude: PerJoint = 2.0
+    start: PerJointNonNegative = 10.0
+    width: PerJointPositive = 2.0
+    period: PerJointPositive | None = None
+
+
+class StepDisturbance(_Section):
+    type: Literal["step"]
+    amplitude: PerJoint = 2.0  # [V]
+    start: PerJointNonNegative = 10.0  # [s]
+
+
+class SineDisturbance(_Section):
+    """d = offset + amplitude sin(2 pi frequency (t - start) + phase) for t >= start."""
+
+    type: Literal["sine"]
+    amplitude: PerJoint = 2.0  # [V]
+    frequency: PerJointPositive = 1.0  # [Hz]
+    phase: PerJoint = 0.0  # [rad]
+    offset: PerJoint = 0.0  # [V]
+    start: PerJointNonNegative = 0.0  # [s]
+
+
+Disturbance = Annotated[
+    NoDisturbance | PulseDisturbance | StepDisturbance | SineDisturbance,
+    Field(discriminator="type"),
+]
+
+
+class InitialConfig(_Section):
+    """``initial:``: plant state at t = 0 (paper: q(0) = (0.04, 0.05, 0.06))."""
+
+    q: PerJoint = 0.0  # [rad or m]
+    q_dot: PerJoint = 0.0  # [rad/s or m/s]
+    Ia: PerJoint = 0.0  # [A]
+
+
+class SimulationConfig(_Section):
+    """``simulation:``: sampled controller (zero-order hold) and fixed-step RK4 plant."""
+
+    duration: Positive = 28.0  # [s]
+    control_period: Positive = 1e-3  # Ts [s]
+    step: Positive = 5e-4  # RK4 step [s], <= control_period, divides it
+    max_speed: Positive = 1e3  # divergence guard on |q_dot| [rad/s or m/s]
+
+    @model_validator(mode="after")
+    def _step_divides_period(self) -> SimulationConfig:
+        if self.step > self.control_period * (1 + 1e-12):
+            raise ValueError(
+                f"step ({self.step:g} s) must be <= control_period ({self.control_period:g} s)"
+            )
+        ratio = self.control_period / self.step
+        if abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise ValueError(
+                f"control_period / step must be an integer, got {ratio:g} "
+                f"(control_period={self.control_period:g} s, step={self.step:g} s)"
+            )
+        if self.duration < self.control_period:
+            raise ValueError("duration must be at least one control_period")
+        return self
+
+    @property
+    def substeps(self) -> int:
+        """RK4 steps per control period."""
+        return int(round(self.control_period / self.step))
+
+    @property
+    def samples(self) -> int:
+        """Number of control periods in the run."""
+        return int(math.floor(self.duration / self.control_period + 1e-9))
+
+
+class MetricsConfig(_Section):
+    steady_after: NonNegative = 5.0  # start of the "steady" window [s]
+
+
+class OutputConfig(_Section):
+    dir: str = "results"  # relative to the config file
+
+
+class Config(_Section):
+    """A whole run. ``source`` is the file it came from (``None`` if built in Python)."""
+
+    robot: RobotConfig
+    motors: MotorsConfig = Field(default_factory=MotorsConfig)
+    controller: ControllerConfig = Field(default_factory=ControllerConfig)
+    trajectory: CosineTrajectory = Field(default_factory=CosineTrajectory)
+    disturbance: Disturbance = Field(default_factory=lambda: PulseDisturbance(type="pulse"))
+    initial: InitialConfig = Field(default_factory=InitialConfig)
+    simulation: SimulationConfig = Field(default_factory=SimulationConfig)
+    metrics: MetricsConfig = Field(default_factory=MetricsConfig)
+    output: OutputConfig = Field(default_factory=OutputConfig)
+    source: Path | None = Field(default=None, exclude=True)
+
+    def controller_params(self) -> BaseModel:
+        """The active controller's validated parameter model."""
+        from .controllers import params_for
+
+        return params_for(self.controller, field="controller", file=self.source)
+
+    def resolve_path(self, value: str) -> Path:
+        """A path of the config, relative to the config file's folder."""
+        p = Path(value).expanduser()
+        if not p.is_absolute() and self.source is not None:
+            p = self.source.parent / p
+        return p.resolve()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The resolved config as plain data (paths absolute, gains complete)."""
+        data = self.model_dump(mode="json", by_alias=True, exclude={"source"})
+        if self.robot.urdf is not None:
+            data["robot"]["urdf"] = str(self.resolve_path(self.robot.urdf))
+        data["output"]["dir"] = str(self.resolve_path(self.output.dir))
+        data["controller"] = {
+            "type": self.controller.type,
+            **self.controller_params().model_dump(mode="json", by_alias=True),
+        }
+        return data
+
+
+def per_joint(value: Any, n: int, field: str, *, file: Path | None = None) -> np.ndarray:
+    """Broadcast a scalar or check a list against the number of joints n.
+
+    Returns a float array of shape (n,). Raises :class:`ConfigError` naming
+    ``field`` if a list has the wrong length.
+    """
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim == 0:
+        return np.full(n, float(arr))
+    if arr.shape != (n,):
+        raise ConfigError(
+            f"expected a scalar or a list of {n} values (one per actuated joint), "
+            f"got {len(value) if isinstance(value, list) else arr.shape} values: {value!r}",
+            field,
+            file,
+        )
+    return arr.copy()
+
+
+# --------------------------------------------------------------------------- loading
+
+
+def _set_dotted(data: dict, dotted: str, value: Any, file: Path | None) -> None:
+    keys = dotted.split(".")
+    node = data
+    for i, key in enumerate(keys[:-1]):
+        nxt = node.get(key)
+        if nxt is None:
+            nxt = node[key] = {}
+        if not isinstance(nxt, dict):
+            raise ConfigError(
+                f"--set {dotted}: '{'.'.join(keys[: i + 1])}' is a value, not a section",
+                dotted,
+                file,
+            )
+        node = nxt
+    node[keys[-1]] = value
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Split ``key.path=value``; the value is parsed as YAML (``[1,2,3]``, ``5``, ``none``)."""
+    if "=" not in text:
+        raise ConfigError(
+            f"--set expects key.path=value (e.g. controller.lambda=5), got {text!r}", "--set"
+        )
+    key, raw = text.split("=", 1)
+    key = key.strip()
+    if not key or any(not part for part in key.split(".")):
+        raise ConfigError(f"--set expects key.path=value, got {text!r}", "--set")
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"--set {key}: value {raw!r} is not valid YAML ({exc})", key) from None
+    return key, value
+
+
+def apply_overrides(
+    data: dict, overrides: list[str] | dict[str, Any] | None, file: Path | None = None
+) -> dict:
+    """Return a copy of ``data`` with dotted overrides applied."""
+    data = copy.deepcopy(data)
+    if not overrides:
+        return data
+    items = overrides.items() if isinstance(overrides, dict) else map(parse_override, overrides)
+    for key, value in items:
+        _set_dotted(data, key, value, file)
+    return data
+
+
+def _read_yaml(path: Path) -> dict:
+    if not path.is_file():
+        raise ConfigError(f"config file not found ({path.resolve()})", None, path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError(f"malformed YAML{where}: {problem}", None, path) from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"the top level must be a mapping of sections, got {type(data).__name__}", None, path
+        )
+    return data
+
+
+def _allowed_keys(model: type[BaseModel]) -> list[str]:
+    return [f.alias or name for name, f in model.model_fields.items() if name != "source"]
+
+
+def unknown_key_message(key: str, allowed: list[str]) -> str:
+    """'unknown key X; did you mean Y? allowed: ...'"""
+    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+    hint = f"; did you mean '{close[0]}'?" if close else ""
+    return f"unknown key '{key}'{hint} Allowed keys: {', '.join(allowed)}"
+
+
+def format_validation_error(
+    exc: ValidationError, root: type[BaseModel], prefix: str = "", section_model=None
+) -> tuple[str, str]:
+    """(field, reason) of the first error of a pydantic ValidationError."""
+    err = exc.errors()[0]
+    loc = tuple(err["loc"])
+    # pydantic puts the union tag in the location of discriminated unions: drop it
+    clean = tuple(p for p in loc if not (isinstance(p, str) and p in _UNION_TAGS))
+    field = ".".join(str(p) for p in (prefix.split(".") if prefix else []) + list(clean))
+    kind = err["type"]
+    if kind == "extra_forbidden":
+        owner = section_model or _owner_model(loc, root)
+        allowed = _allowed_keys(owner) if owner is not None else []
+        return field, unknown_key_message(str(loc[-1]), allowed)
+    if kind == "union_tag_invalid":
+        ctx = err.get("ctx", {})
+        return field + ".type" if not field.endswith("type") else field, (
+            f"unknown type {ctx.get('tag')!r}; allowed: {ctx.get('expected_tags')}"
+        )
+    if kind == "union_tag_not_found":
+        return field + ".type", f"missing 'type'; allowed: {err.get('ctx', {}).get('discriminator')}"
+    value = err.get("input")
+    msg = err["msg"]
+    if kind.startswith("greater_than") or kind.startswith("less_than"):
+        msg = f"must be {msg.lower().replace('input should be ', '')} (non-physical value)"
+    shown = "" if isinstance(value, dict) else f", got {value!r}"
+    return field, f"{msg}{shown}"
+
+
+_UNION_TAGS = {"none", "pulse", "step", "sine", "cosine"}
+
+
+def _owner_model(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:
+    model: Any = root
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        if isinstance(part, str) and part in _UNION_TAGS:
+            tag = part
+            options = [m for m in _DISTURBANCES if m.model_fields["type"].default == tag or
+                       tag in str(m.model_fields["type"].annotation)]
+            model = options[0] if options else None
+            continue
+        if not (isinstance(model, type) and issubclass(model, BaseModel)):
+            return None
+        field = model.model_fields.get(part)
+        if field is None:
+            return None
+        ann = field.annotation
+        model = ann if isinstance(ann, type) and issubclass(ann, BaseModel) else None
+        if model is None:
+            args = [a for a in getattr(ann, "__args__", ()) if isinstance(a, type)]
+            bm = [a for a in args if issubclass(a, BaseModel)]
+            model = bm[0] if len(bm) == 1 else None
+    return model if isinstance(model, type) and issubclass(model, BaseModel) else None
+
+
+_DISTURBANCES = (NoDisturbance, PulseDisturbance, StepDisturbance, SineDisturbance)
+
+
+def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
+    """Validate plain data into a :class:`Config` (raises :class:`ConfigError`)."""
+    src = None if source is None else Path(source)
+    dist = data.get("disturbance")
+    if isinstance(dist, str):  # 'disturbance: none' is short for {type: none}
+        data = {**data, "disturbance": {"type": dist}}
+    elif isinstance(dist, dict):
+        data = {**data, "disturbance": {"type": "pulse", **dist}}
+    try:
+        cfg = Config.model_validate(data)
+    except ValidationError as exc:
+        field, reason = format_validation_error(exc, Config)
+        raise ConfigError(reason, field, src) from None
+    cfg.source = None if src is None else src.resolve()
+    cfg.controller_params()  # validate the gains now, not at run time
+    return cfg
+
+
+def load_config(path: str | Path, overrides: list[str] | dict[str, Any] | None = None) -> Config:
+    """Read a YAML config, apply ``--set`` style overrides, and validate it.
+
+    Args:
+        path: The YAML file. Relative paths inside it are relative to its folder.
+        overrides: ``["controller.lambda=5", ...]`` or ``{"controller.lambda": 5}``.
+
+    Raises:
+        ConfigError: malformed YAML, unknown key, wrong type or non-physical value.
+    """
+    path = Path(path)
+    data = apply_overrides(_read_yaml(path), overrides, path)
+    return config_from_dict(data, path)

@@ -1,0 +1,93 @@
+"""The controller interface shared by every controller.
+
+A controller is sampled: at each control instant t_k it reads the measured
+joint positions and velocities (and, if it asks for it, an acceleration
+signal) and the reference sample, returns the commanded motor voltages U [V]
+(held constant until t_{k+1}) and advances its own internal states (adaptive
+laws, integrals) by one control period. It never sees the robot model or the
+motor constants.
+
+Internal states that should be logged are declared in :attr:`Controller.logged`
+(name -> unit, where ``{q}`` stands for the joint's unit, rad or m) and
+returned by :meth:`Controller.log_values` as arrays whose leading shape is
+free and whose last axis is the joint.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from ..config import per_joint
+
+
+class ControllerParams(BaseModel):
+    """Base of every controller's gain model (unknown keys are errors)."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+@dataclass(frozen=True)
+class ControllerContext:
+    """What a controller may know besides its gains: sizes and the voltage limit."""
+
+    n: int
+    control_period: float  # Ts [s]
+    U_max: np.ndarray  # [V], known actuator limit (for optional anti-windup)
+    joint_names: tuple[str, ...] = ()
+
+
+@dataclass
+class Reference:
+    """Reference sample: q_d [rad|m] and its first three time derivatives."""
+
+    q: np.ndarray
+    q_dot: np.ndarray
+    q_ddot: np.ndarray
+    q_dddot: np.ndarray
+
+
+class Controller(ABC):
+    """Base class. Subclasses set ``name``, ``Params`` and ``logged``."""
+
+    name: ClassVar[str]
+    Params: ClassVar[type[ControllerParams]]
+    logged: ClassVar[dict[str, str]] = {}
+    #: set True if :meth:`compute` needs the acceleration signal ``q_ddot``
+    needs_acceleration: ClassVar[bool] = False
+
+    def __init__(self, params: ControllerParams, ctx: ControllerContext, file=None):
+        self.params = params
+        self.ctx = ctx
+        self.n = ctx.n
+        self.Ts = ctx.control_period
+        self._file = file
+
+    def gain(self, name: str) -> np.ndarray:
+        """A per-joint gain as an array (n,), length-checked (field ``controller.<name>``)."""
+        field = self.Params.model_fields[name]
+        key = field.alias or name
+        return per_joint(getattr(self.params, name), self.n, f"controller.{key}", file=self._file)
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Put every internal state back to its initial value (zero)."""
+
+    @abstractmethod
+    def compute(
+        self,
+        t: float,
+        q: np.ndarray,
+        q_dot: np.ndarray,
+        ref: Reference,
+        q_ddot: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Commanded voltages U [V] at t [s]; advances internal states to t + Ts."""
+
+    def log_values(self) -> dict[str, np.ndarray]:
+        """Internal states at the last :meth:`compute` instant (before its update)."""
+        return {}

@@ -1,0 +1,67 @@
+"""Typed exceptions of voltage-asmc.
+
+Every error a user can cause (a bad config, a broken URDF, a diverging run)
+is one of these. They subclass :class:`ValueError` so that generic callers
+can catch them, and they carry the offending values as attributes. The CLI
+prints ``str(error)`` (one paragraph, no traceback) and exits with
+``error.exit_code``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+class VoltageAsmcError(ValueError):
+    """Base class of all errors raised on bad input or a failed run."""
+
+    exit_code: int = 2
+
+
+class ConfigError(VoltageAsmcError):
+    """A configuration value is missing, malformed or not allowed.
+
+    Attributes:
+        file: The config file (or ``None`` for a config built in Python).
+        field: Dotted path of the offending field, e.g. ``motors.R``.
+        reason: What is wrong and what is allowed.
+    """
+
+    def __init__(self, reason: str, field: str | None = None, file: str | Path | None = None):
+        self.file = None if file is None else Path(file)
+        self.field = field
+        self.reason = reason
+        where = []
+        if self.file is not None:
+            where.append(f"{self.file}")
+        if field:
+            where.append(f"field '{field}'")
+        prefix = ", ".join(where)
+        super().__init__(f"{prefix}: {reason}" if prefix else reason)
+
+    def with_file(self, file: str | Path) -> ConfigError:
+        """Return the same error, attributed to ``file`` (if it has no file yet)."""
+        if self.file is not None:
+            return self
+        return type(self)(self.reason, self.field, file)
+
+
+class RobotError(ConfigError):
+    """The robot description cannot be used (missing/broken URDF or mesh,
+    floating base, mimic joint, unknown joint name)."""
+
+
+class SimulationError(VoltageAsmcError):
+    """The simulation diverged (NaN, inf or absurd speed).
+
+    Attributes:
+        time: Simulated time of the failure [s].
+        joint: Name of the first offending joint (or ``None``).
+    """
+
+    exit_code = 3
+
+    def __init__(self, message: str, time: float, joint: str | None = None):
+        self.time = time
+        self.joint = joint
+        super().__init__(message)

@@ -1,0 +1,120 @@
+"""The result of a run: logged time series, metrics and the resolved config.
+
+On disk (``Result.save(dir)``, written atomically):
+
+* ``config.yaml``: the resolved config (reload it to repeat the run);
+* ``timeseries.npz``: one array per signal, time first, joint last;
+* ``timeseries.csv``: the same, one column per signal component and joint,
+  every header naming its unit, e.g. ``q.joint1 [rad]``;
+* ``metrics.json``: per-joint metrics (lists in joint order) and run facts.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from .atomic import atomic_dir
+
+
+@dataclass
+class Result:
+    """Logged signals of one run.
+
+    Attributes:
+        t: Sample times [s], shape (N,).
+        signals: name -> array of shape (N, ..., n) (joint last).
+        units: name -> one unit string per joint.
+        joint_names: Actuated joints in order.
+        joint_types: 'revolute' | 'continuous' | 'prismatic' per joint.
+        controller: Controller name.
+        config: The resolved config as plain data.
+        metrics: Contents of ``metrics.json``.
+    """
+
+    t: np.ndarray
+    signals: dict[str, np.ndarray]
+    units: dict[str, list[str]]
+    joint_names: list[str]
+    joint_types: list[str]
+    controller: str
+    config: dict[str, Any]
+    metrics: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.t if name == "t" else self.signals[name]
+
+    @property
+    def n(self) -> int:
+        return len(self.joint_names)
+
+    def columns(self) -> tuple[list[str], np.ndarray]:
+        """CSV header names (with units) and the matching (N, columns) table."""
+        names, cols = ["t [s]"], [self.t[:, None]]
+        for key, arr in self.signals.items():
+            lead = arr.shape[1:-1]
+            flat = arr.reshape(len(self.t), -1, self.n)
+            for j, idx in enumerate(np.ndindex(*lead) if lead else [()]):
+                tag = f"[{','.join(map(str, idx))}]" if idx else ""
+                for i, joint in enumerate(self.joint_names):
+                    names.append(f"{key}{tag}.{joint} [{self.units[key][i]}]")
+                cols.append(flat[:, j, :])
+        return names, np.hstack(cols)
+
+    def write(self, folder: Path) -> None:
+        """Write the four files into an existing ``folder`` (not atomic by itself)."""
+        folder = Path(folder)
+        (folder / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
+        meta = {
+            "units": self.units,
+            "joint_names": self.joint_names,
+            "joint_types": self.joint_types,
+            "controller": self.controller,
+        }
+        np.savez_compressed(
+            folder / "timeseries.npz", t=self.t, **self.signals, _meta=np.array(json.dumps(meta))
+        )
+        names, table = self.columns()
+        np.savetxt(
+            folder / "timeseries.csv", table, delimiter=",", header=",".join(names),
+            comments="", fmt="%.10g",
+        )
+        (folder / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
+
+    def save(self, folder: str | Path) -> Path:
+        """Write the result to ``folder`` atomically (all files or none); return it."""
+        with atomic_dir(folder) as tmp:
+            self.write(tmp)
+        return Path(folder).resolve()
+
+
+def load_result(folder: str | Path) -> Result:
+    """Read a result saved by :meth:`Result.save`."""
+    from .errors import ConfigError
+
+    folder = Path(folder)
+    needed = ["timeseries.npz", "metrics.json", "config.yaml"]
+    missing = [f for f in needed if not (folder / f).is_file()]
+    if missing:
+        raise ConfigError(
+            f"not a voltage-asmc result folder (missing {', '.join(missing)})", None, folder
+        )
+    with np.load(folder / "timeseries.npz") as z:
+        meta = json.loads(str(z["_meta"]))
+        signals = {k: z[k] for k in z.files if k not in ("t", "_meta")}
+        t = z["t"]
+    return Result(
+        t=t,
+        signals=signals,
+        units=meta["units"],
+        joint_names=meta["joint_names"],
+        joint_types=meta["joint_types"],
+        controller=meta["controller"],
+        config=yaml.safe_load((folder / "config.yaml").read_text()),
+        metrics=json.loads((folder / "metrics.json").read_text()),
+    )

@@ -1,0 +1,270 @@
+"""The closed loop: sampled controller with zero-order hold, RK4 plant.
+
+At each control instant t_k = k Ts (k = 0..N) the controller reads the
+measured q, q_dot (and the plant's acceleration if it asks for it) and the
+reference sample, and returns U_cmd; the applied U = clip(U_cmd, +-U_max) is
+held while the plant is integrated from t_k to t_{k+1} by ``Ts / step``
+fixed RK4 steps, the disturbance d(t) being evaluated at every stage. Every
+sample is logged into arrays preallocated from N.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import Config, per_joint
+from .controllers import Controller, ControllerContext, Reference, make_controller
+from .disturbance import Disturbance, make_disturbance
+from .errors import ConfigError, SimulationError
+from .integrators import rk4_step
+from .metrics import compute_metrics
+from .motor import Motors
+from .plant import ElectricRobot, Plant
+from .result import Result
+from .robot import Robot
+from .trajectory import make_trajectory
+
+Progress = Callable[[int, int], None]
+
+
+@dataclass
+class Setup:
+    """Everything a config builds, in data-flow order."""
+
+    config: Config
+    robot: Robot
+    motors: Motors
+    plant: Plant
+    controller: Controller
+    trajectory: Callable
+    disturbance: Disturbance
+    x0: np.ndarray
+
+
+def build(config: Config) -> Setup:
+    """config -> robot + motors -> plant, controller, reference, disturbance."""
+    src = config.source
+    robot = Robot.from_config(config)
+    n = robot.n
+    try:
+        motors = Motors.from_config(config.motors, n, file=src)
+        traj = make_trajectory(config.trajectory, n, file=src)
+        dist = make_disturbance(config.disturbance, n, file=src)
+        q0 = per_joint(config.initial.q, n, "initial.q", file=src)
+        v0 = per_joint(config.initial.q_dot, n, "initial.q_dot", file=src)
+        i0 = per_joint(config.initial.Ia, n, "initial.Ia", file=src)
+        ctx = ControllerContext(n, config.simulation.control_period, motors.U_max,
+                                tuple(robot.names))
+        controller = make_controller(config.controller.type, config.controller_params(), ctx, src)
+    except ConfigError as exc:
+        raise exc.with_file(src) if src else exc from None
+    _check_limits(robot, traj, q0, src)
+    plant = ElectricRobot(robot, motors)
+    x0 = plant.initial_state(q0, v0, {"Ia": i0})
+    return Setup(config, robot, motors, plant, controller, traj, dist, x0)
+
+
+def _check_limits(robot: Robot, traj, q0: np.ndarray, src) -> None:
+    lo, hi = traj.bounds()
+    for i, j in enumerate(robot.joints):
+        if lo[i] < j.lower - 1e-12 or hi[i] > j.upper + 1e-12:
+            raise ConfigError(
+                f"the reference of joint '{j.name}' spans [{lo[i]:g}, {hi[i]:g}] {j.unit}, "
+                f"outside its URDF limits [{j.lower:g}, {j.upper:g}]; change trajectory "
+                f"amplitude/offset",
+                "trajectory",
+                src,
+            )
+        if not (j.lower - 1e-12 <= q0[i] <= j.upper + 1e-12):
+            raise ConfigError(
+                f"initial q of joint '{j.name}' = {q0[i]:g} {j.unit} is outside its limits "
+                f"[{j.lower:g}, {j.upper:g}]",
+                "initial.q",
+                src,
+            )
+
+
+def run_loop(
+    plant: Plant,
+    controller: Controller,
+    trajectory: Callable,
+    disturbance: Disturbance,
+    U_max: np.ndarray,
+    x0: np.ndarray,
+    duration: float,
+    control_period: float,
+    step: float,
+    *,
+    max_speed: float = 1e3,
+    joint_names: list[str] | None = None,
+    progress: Progress | None = None,
+) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
+    """Run the sampled closed loop on any :class:`Plant`.
+
+    Returns (t, signals, rk4_steps); signals has q, q_dot, the plant's extra
+    states, q_d, q_d_dot, q_d_ddot, U_cmd, U, d and the controller's logged states.
+    """
+    n = plant.n
+    names = joint_names or [f"joint{i + 1}" for i in range(n)]
+    N = int(np.floor(duration / control_period + 1e-9))
+    sub = int(round(control_period / step))
+    h = control_period / sub
+    rows = N + 1
+    t_log = np.arange(rows) * control_period
+
+    log: dict[str, np.ndarray] = {"q": np.empty((rows, n)), "q_dot": np.empty((rows, n))}
+    for name in plant.extra:
+        log[name] = np.empty((rows, n))
+    for name in ("q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d"):
+        log[name] = np.empty((rows, n))
+    ctrl_log: dict[str, np.ndarray] = {}
+
+    U = np.zeros(n)
+    x = x0.astype(float).copy()
+    every = max(1, rows // 200)
+
+    # Stage times are taken 1e-9 h inside the step: a jump of d on a step
+    # boundary (a pulse edge) is then seen from the correct side despite
+    # rounding in t; for smooth d the shift is far below RK4's own error.
+    nudge = 1e-9 * h
+
+    def f(t, xx):
+        return plant.derivative(t, xx, U, disturbance(t))
+
+    steps = 0
+    for k in range(rows):
+        t = t_log[k]
+        q, v = x[:n], x[n : 2 * n]
+        qd = trajectory(t)
+        ref = Reference(*qd)
+        acc = plant.acceleration(t, x, U, disturbance(t)) if controller.needs_acceleration else None
+        U_cmd = np.asarray(controller.compute(t, q.copy(), v.copy(), ref, acc), dtype=float)
+        if U_cmd.shape != (n,):
+            raise SimulationError(
+                f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
+                t,
+            )
+        np.clip(U_cmd, -U_max, U_max, out=U)
+
+        log["q"][k] = q
+        log["q_dot"][k] = v
+        for i, name in enumerate(plant.extra):
+            log[name][k] = x[(2 + i) * n : (3 + i) * n]
+        log["q_d"][k], log["q_d_dot"][k], log["q_d_ddot"][k] = qd[0], qd[1], qd[2]
+        log["U_cmd"][k] = U_cmd
+        log["U"][k] = U
+        log["d"][k] = disturbance(t)
+        for name, val in controller.log_values().items():
+            if name not in ctrl_log:
+                if name in log:
+                    raise SimulationError(
+                        f"controller state '{name}' clashes with a plant signal", t
+                    )
+                ctrl_log[name] = np.empty((rows, *np.shape(val)))
+            ctrl_log[name][k] = val
+
+        if k == N:
+            break
+        for j in range(sub):
+            x = rk4_step(f, t + j * h + nudge, x, h - 2 * nudge)
+        steps += sub
+        _check_state(x, n, t + control_period, max_speed, names)
+        if progress is not None and k % every == 0:
+            progress(k, N)
+    if progress is not None:
+        progress(N, N)
+    log.update(ctrl_log)
+    return t_log, log, steps
+
+
+def _check_state(x: np.ndarray, n: int, t: float, max_speed: float, names: list[str]) -> None:
+    v = x[n : 2 * n]
+    if np.isfinite(x).all() and np.abs(v).max() <= max_speed:
+        return
+    bad = ~np.isfinite(x)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0]) % n
+        what = "a state became NaN or infinite"
+    else:
+        i = int(np.argmax(np.abs(v)))
+        what = f"|q_dot| = {abs(v[i]):.3g} exceeds simulation.max_speed = {max_speed:g}"
+    raise SimulationError(
+        f"the simulation diverged at t = {t:.4f} s in joint '{names[i]}': {what}. "
+        f"Lower the gains, shorten simulation.step, or check the motor constants.",
+        t,
+        names[i],
+    )
+
+
+def _units(result_signals, robot_units: list[str], plant: Plant, controller: Controller):
+    qu = robot_units
+    units: dict[str, list[str]] = {
+        "q": qu,
+        "q_dot": [f"{u}/s" for u in qu],
+        "q_d": qu,
+        "q_d_dot": [f"{u}/s" for u in qu],
+        "q_d_ddot": [f"{u}/s^2" for u in qu],
+        "U_cmd": ["V"] * len(qu),
+        "U": ["V"] * len(qu),
+        "d": ["V"] * len(qu),
+    }
+    for name, u in plant.extra.items():
+        units[name] = [u] * len(qu)
+    for name in result_signals:
+        if name not in units:
+            template = controller.logged.get(name, "-")
+            units[name] = [template.format(q=u) for u in qu]
+    return units
+
+
+def simulate(config: Config | Setup, progress: Progress | None = None) -> Result:
+    """Run the config's closed loop; return a :class:`Result` with metrics.
+
+    Raises:
+        ConfigError: the config cannot be built (bad robot, lengths, limits).
+        SimulationError: the run diverged (says when and in which joint).
+    """
+    setup = config if isinstance(config, Setup) else build(config)
+    cfg = setup.config
+    sim = cfg.simulation
+    setup.controller.reset()
+    start = time.perf_counter()
+    t, signals, steps = run_loop(
+        setup.plant,
+        setup.controller,
+        setup.trajectory,
+        setup.disturbance,
+        setup.motors.U_max,
+        setup.x0,
+        sim.duration,
+        sim.control_period,
+        sim.step,
+        max_speed=sim.max_speed,
+        joint_names=setup.robot.names,
+        progress=progress,
+    )
+    wall = time.perf_counter() - start
+    metrics = compute_metrics(
+        t, signals["q"], signals["q_d"], signals["U"], signals["U_cmd"], setup.motors.U_max,
+        cfg.metrics.steady_after,
+    )
+    metrics.update(
+        joint_names=setup.robot.names,
+        controller=setup.controller.name,
+        wall_time_s=wall,
+        steps=steps,
+    )
+    return Result(
+        t=t,
+        signals=signals,
+        units=_units(signals, [j.unit for j in setup.robot.joints], setup.plant, setup.controller),
+        joint_names=setup.robot.names,
+        joint_types=[j.type for j in setup.robot.joints],
+        controller=setup.controller.name,
+        config=cfg.to_dict(),
+        metrics=metrics,
+    )
