@@ -310,11 +310,16 @@ def format_validation_error(
     exc: ValidationError, root: type[BaseModel], prefix: str = "", section_model=None
 ) -> tuple[str, str]:
     """(field, reason) of the first error of a pydantic ValidationError."""
-    err = exc.errors()[0]
+    # the deepest location is the most specific branch of a union
+    # (a bad list element beats "not a number" for a list input)
+    errors = exc.errors()
+    err = max(errors, key=lambda e: len(e["loc"]))
     loc = tuple(err["loc"])
     # pydantic puts the union tag in the location of discriminated unions: drop it
-    clean = tuple(p for p in loc if not (isinstance(p, str) and p in _UNION_TAGS))
-    field = ".".join(str(p) for p in (prefix.split(".") if prefix else []) + list(clean))
+    clean = tuple(p for p in loc if not _is_union_label(p))
+    field = ""
+    for p in (prefix.split(".") if prefix else []) + list(clean):
+        field += f"[{p}]" if isinstance(p, int) else (f".{p}" if field else str(p))
     kind = err["type"]
     if kind == "extra_forbidden":
         owner = section_model or _owner_model(loc, root)
@@ -328,7 +333,7 @@ def format_validation_error(
     if kind == "union_tag_not_found":
         return field + ".type", f"missing 'type'; allowed: {err.get('ctx', {}).get('discriminator')}"
     value = err.get("input")
-    msg = err["msg"]
+    msg = err["msg"].removeprefix("Value error, ")
     if kind.startswith("greater_than") or kind.startswith("less_than"):
         msg = f"must be {msg.lower().replace('input should be ', '')} (non-physical value)"
     shown = "" if isinstance(value, dict) else f", got {value!r}"
@@ -336,6 +341,18 @@ def format_validation_error(
 
 
 _UNION_TAGS = {"none", "pulse", "step", "sine", "cosine"}
+
+
+def _is_union_label(part) -> bool:
+    """pydantic puts union members ('constrained-float', 'list[float]') and
+    discriminator tags ('pulse') into error locations; they are not fields."""
+    if not isinstance(part, str):
+        return False
+    return (
+        part in _UNION_TAGS
+        or part in ("float", "int", "str", "bool", "constrained-float", "constrained-int")
+        or part.startswith(("list[", "function-", "nullable[", "literal["))
+    )
 
 
 def _owner_model(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:
@@ -368,7 +385,7 @@ _DISTURBANCES = (NoDisturbance, PulseDisturbance, StepDisturbance, SineDisturban
 
 def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
     """Validate plain data into a :class:`Config` (raises :class:`ConfigError`)."""
-    src = None if source is None else Path(source)
+    src = None if source is None else Path(source).resolve()
     dist = data.get("disturbance")
     if isinstance(dist, str):  # 'disturbance: none' is short for {type: none}
         data = {**data, "disturbance": {"type": dist}}
@@ -379,7 +396,7 @@ def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
     except ValidationError as exc:
         field, reason = format_validation_error(exc, Config)
         raise ConfigError(reason, field, src) from None
-    cfg.source = None if src is None else src.resolve()
+    cfg.source = src
     cfg.controller_params()  # validate the gains now, not at run time
     return cfg
 

@@ -85,17 +85,20 @@ def example_robot_data_urdfs() -> dict[str, Path]:
     if share is None:
         return {}
     paths = sorted((share / "example-robot-data" / "robots").glob("*/*/*.urdf"))
-    stems: dict[str, list[Path]] = {}
+    short: dict[str, list[Path]] = {}
     for p in paths:
-        stem = p.stem.removesuffix("_robot")
-        stems.setdefault(stem, []).append(p)
+        short.setdefault(p.stem.removesuffix("_robot"), []).append(p)
     out: dict[str, Path] = {}
-    for stem, ps in stems.items():
+    for stem, ps in short.items():
         if len(ps) == 1:
             out[stem] = ps[0]
-        else:
-            for p in ps:
-                out[f"{p.parents[1].name.removesuffix('_description')}/{stem}"] = p
+            continue
+        for p in ps:  # 'ur3.urdf' beside 'ur3_robot.urdf': keep the full stems
+            same_stem = [o for o in paths if o.stem == p.stem]
+            key = p.stem if len(same_stem) == 1 else (
+                f"{p.parents[1].name.removesuffix('_description')}/{p.stem}"
+            )
+            out[key] = p
     return dict(sorted(out.items()))
 
 
@@ -367,3 +370,32 @@ class Robot:
                 f"child mass {j.mass:.4g} kg"
             )
         return "\n".join(lines)
+
+
+def fixed_base_robots() -> dict[str, dict]:
+    """example-robot-data robots that load in Pinocchio as fixed-base arms: only
+    1-DoF joints and at most two branches (an arm, possibly with a two-finger
+    gripper). name -> {"joints": [...], "mimic": [...]}: mimic joints must be
+    left out of ``robot.joints`` (they are locked)."""
+    import xml.etree.ElementTree as ET
+
+    found = {}
+    for name, path in example_robot_data_urdfs().items():
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError:
+            continue
+        mimic = [j.get("name") for j in root.iter("joint") if j.find("mimic") is not None]
+        try:
+            model = _build_pinocchio(path, "robot.example_robot_data")
+        except RobotError:
+            continue
+        kinds = [model.joints[i].shortname() for i in range(1, model.njoints)]
+        parents = {model.parents[i] for i in range(1, model.njoints)}
+        leaves = [i for i in range(1, model.njoints) if i not in parents]
+        if len(kinds) >= 2 and all(k in _JOINT_TYPES for k in kinds) and len(leaves) <= 2:
+            found[name] = {
+                "joints": [model.names[i] for i in range(1, model.njoints)],
+                "mimic": mimic,
+            }
+    return found

@@ -221,19 +221,9 @@ def _units(result_signals, robot_units: list[str], plant: Plant, controller: Con
     return units
 
 
-def simulate(config: Config | Setup, progress: Progress | None = None) -> Result:
-    """Run the config's closed loop; return a :class:`Result` with metrics.
-
-    Raises:
-        ConfigError: the config cannot be built (bad robot, lengths, limits).
-        SimulationError: the run diverged (says when and in which joint).
-    """
-    setup = config if isinstance(config, Setup) else build(config)
-    cfg = setup.config
-    sim = cfg.simulation
-    setup.controller.reset()
-    start = time.perf_counter()
-    t, signals, steps = run_loop(
+def _run_setup(setup: Setup, progress: Progress | None):
+    sim = setup.config.simulation
+    return run_loop(
         setup.plant,
         setup.controller,
         setup.trajectory,
@@ -245,8 +235,25 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
         sim.step,
         max_speed=sim.max_speed,
         joint_names=setup.robot.names,
-        progress=progress,
-    )
+
+
+def simulate(config: Config | Setup, progress: Progress | None = None) -> Result:
+    """Run the config's closed loop; return a :class:`Result` with metrics.
+
+    Raises:
+        ConfigError: the config cannot be built (bad robot, lengths, limits).
+        SimulationError: the run diverged (says when and in which joint).
+    """
+    setup = config if isinstance(config, Setup) else build(config)
+    cfg = setup.config
+    setup.controller.reset()
+    start = time.perf_counter()
+    try:
+        t, signals, steps = _run_setup(setup, progress)
+    except SimulationError as exc:
+        if cfg.source is None:
+            raise
+        raise SimulationError(f"{cfg.source}: {exc}", exc.time, exc.joint) from None
     wall = time.perf_counter() - start
     metrics = compute_metrics(
         t, signals["q"], signals["q_d"], signals["U"], signals["U_cmd"], setup.motors.U_max,

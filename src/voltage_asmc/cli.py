@@ -1,0 +1,171 @@
+"""The ``voltage-asmc`` command line (typer).
+
+Commands: ``simulate``, ``validate``, ``robots``. Bad input prints one
+paragraph naming the file and field and exits with code 2; a diverging
+simulation exits with code 3; nothing is written in either case.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from . import __version__
+from .errors import VoltageAsmcError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Voltage-level adaptive sliding-mode control of electrically driven robots.",
+)
+out = Console()
+err = Console(stderr=True)
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        help="Override a config value: key.path=value (YAML value), e.g. controller.lambda=5. "
+        "Repeatable.",
+    ),
+]
+
+
+def metrics_table(metrics: dict, title: str | None = None) -> Table:
+    """Per-joint metrics as a rich table (rows: metrics, columns: joints)."""
+    from .metrics import METRICS
+
+    table = Table(title=title, show_lines=False)
+    table.add_column("metric", no_wrap=True)
+    table.add_column("unit", no_wrap=True)
+    units = metrics.get("joint_units") or ["rad"] * len(metrics["joint_names"])
+    for name, unit in zip(metrics["joint_names"], units):
+        table.add_column(f"{name} [{unit}]", justify="right", no_wrap=True)
+    for key, (unit, _) in METRICS.items():
+        if key in metrics:
+            shown_unit = unit.replace("{q}", "q-unit")
+            table.add_row(key, shown_unit, *(f"{v:.4g}" for v in metrics[key]))
+    return table
+
+
+def print_wide(table: Table) -> None:
+    """Print a table without squeezing it into an 80-column non-terminal console."""
+    width = out.measure(table).maximum if hasattr(out, "measure") else None
+    out.print(table, width=max(out.width, width or 0))
+
+
+@app.command()
+def simulate(
+    config: Annotated[Path, typer.Argument(help="YAML config, e.g. configs/scara.yaml")],
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Result folder (default: output.dir of the config)")
+    ] = None,
+    overrides: SetOption = None,
+) -> None:
+    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv}, metrics.json."""
+    from .config import load_config
+    from .progress import DelayedProgress
+    from .simulator import build, simulate as run
+
+    cfg = load_config(config, overrides)
+    setup = build(cfg)
+    target = out_dir if out_dir is not None else cfg.resolve_path(cfg.output.dir)
+    with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
+        result = run(setup, progress=bar)
+    result.metrics["joint_units"] = result.units["q"]
+    folder = result.save(target)
+    m = result.metrics
+    print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))
+    out.print(f"results written to {folder}")
+
+
+@app.command()
+def validate(
+    config: Annotated[Path, typer.Argument(help="YAML config to check")],
+    overrides: SetOption = None,
+) -> None:
+    """Check a config and print the robot and the resolved parameters."""
+    import yaml
+
+    from .config import load_config
+    from .simulator import build
+
+    cfg = load_config(config, overrides)
+    setup = build(cfg)
+    out.print(setup.robot.describe())
+    m = setup.motors
+    table = Table(title="motors (per joint)")
+    table.add_column("joint")
+    for col in ("R [ohm]", "L [H]", "Km [N m/A]", "Jm [kg m^2]", "Bm [N m s/rad]", "r", "U_max [V]"):
+        table.add_column(col, justify="right")
+    for i, name in enumerate(setup.robot.names):
+        table.add_row(name, *(f"{getattr(m, k)[i]:g}" for k in ("R", "L", "Km", "Jm", "Bm", "r", "U_max")))
+    out.print(table)
+    out.print("resolved config:")
+    out.print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), markup=False, highlight=False)
+    out.print(f"[green]{config}: OK[/green]")
+
+
+@app.command()
+def robots() -> None:
+    """List the example-robot-data robots that load as fixed-base arms."""
+    from .robot import fixed_base_robots
+
+    table = Table(title="example-robot-data robots (use robot: {example_robot_data: NAME})")
+    table.add_column("name")
+    table.add_column("joints", justify="right")
+    table.add_column("joint names")
+    table.add_column("mimic (lock these)")
+    for name, info in fixed_base_robots().items():
+        joints = info["joints"]
+        table.add_row(name, str(len(joints)), ", ".join(joints), ", ".join(info["mimic"]))
+    out.print(table)
+
+
+def _version(value: bool) -> None:
+    if value:
+        out.print(f"voltage-asmc {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version.")
+    ] = False,
+) -> None:
+    pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the app, turning known errors into one paragraph and an exit code."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except VoltageAsmcError as exc:
+        err.print(f"[bold red]error:[/bold red] {exc}", markup=True, highlight=False, soft_wrap=True)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        err.print("interrupted; nothing was written")
+        return 130
+    except typer.Exit as exc:
+        return exc.exit_code
+    except Exception as exc:  # click usage errors
+        import click
+
+        if isinstance(exc, click.exceptions.ClickException):
+            exc.show()
+            return exc.exit_code
+        if isinstance(exc, click.exceptions.Abort):
+            return 1
+        raise
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
