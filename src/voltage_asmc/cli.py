@@ -71,7 +71,8 @@ def simulate(
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv}, metrics.json."""
     from .config import load_config
     from .progress import DelayedProgress
-    from .simulator import build, simulate as run
+    from .simulator import build
+    from .simulator import simulate as run
 
     cfg = load_config(config, overrides)
     setup = build(cfg)
@@ -102,10 +103,20 @@ def validate(
     m = setup.motors
     table = Table(title="motors (per joint)")
     table.add_column("joint")
-    for col in ("R [ohm]", "L [H]", "Km [N m/A]", "Jm [kg m^2]", "Bm [N m s/rad]", "r", "U_max [V]"):
+    for col in (
+        "R [ohm]",
+        "L [H]",
+        "Km [N m/A]",
+        "Jm [kg m^2]",
+        "Bm [N m s/rad]",
+        "r",
+        "U_max [V]",
+    ):
         table.add_column(col, justify="right")
     for i, name in enumerate(setup.robot.names):
-        table.add_row(name, *(f"{getattr(m, k)[i]:g}" for k in ("R", "L", "Km", "Jm", "Bm", "r", "U_max")))
+        table.add_row(
+            name, *(f"{getattr(m, k)[i]:g}" for k in ("R", "L", "Km", "Jm", "Bm", "r", "U_max"))
+        )
     out.print(table)
     out.print("resolved config:")
     out.print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), markup=False, highlight=False)
@@ -148,7 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         app(args=argv, standalone_mode=False)
     except VoltageAsmcError as exc:
-        err.print(f"[bold red]error:[/bold red] {exc}", markup=True, highlight=False, soft_wrap=True)
+        err.print(
+            f"[bold red]error:[/bold red] {exc}", markup=True, highlight=False, soft_wrap=True
+        )
         return exc.exit_code
     except KeyboardInterrupt:
         err.print("interrupted; nothing was written")

@@ -331,7 +331,10 @@ def format_validation_error(
             f"unknown type {ctx.get('tag')!r}; allowed: {ctx.get('expected_tags')}"
         )
     if kind == "union_tag_not_found":
-        return field + ".type", f"missing 'type'; allowed: {err.get('ctx', {}).get('discriminator')}"
+        return (
+            field + ".type",
+            f"missing 'type'; allowed: {err.get('ctx', {}).get('discriminator')}",
+        )
     value = err.get("input")
     msg = err["msg"].removeprefix("Value error, ")
     if kind.startswith("greater_than") or kind.startswith("less_than"):
@@ -362,8 +365,12 @@ def _owner_model(loc: tuple, root: type[BaseModel]) -> type[BaseModel] | None:
             continue
         if isinstance(part, str) and part in _UNION_TAGS:
             tag = part
-            options = [m for m in _DISTURBANCES if m.model_fields["type"].default == tag or
-                       tag in str(m.model_fields["type"].annotation)]
+            options = [
+                m
+                for m in _DISTURBANCES
+                if m.model_fields["type"].default == tag
+                or tag in str(m.model_fields["type"].annotation)
+            ]
             model = options[0] if options else None
             continue
         if not (isinstance(model, type) and issubclass(model, BaseModel)):

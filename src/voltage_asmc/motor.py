@@ -38,8 +38,10 @@ class Motors:
     def from_config(cls, cfg: MotorsConfig, n: int, file=None) -> Motors:
         """Broadcast scalars / check list lengths (field ``motors.<name>``)."""
         return cls(
-            **{f.name: per_joint(getattr(cfg, f.name), n, f"motors.{f.name}", file=file)
-               for f in fields(cls)}
+            **{
+                f.name: per_joint(getattr(cfg, f.name), n, f"motors.{f.name}", file=file)
+                for f in fields(cls)
+            }
         )
 
     @property

@@ -81,8 +81,12 @@ class Result:
         )
         names, table = self.columns()
         np.savetxt(
-            folder / "timeseries.csv", table, delimiter=",", header=",".join(names),
-            comments="", fmt="%.10g",
+            folder / "timeseries.csv",
+            table,
+            delimiter=",",
+            header=",".join(names),
+            comments="",
+            fmt="%.10g",
         )
         (folder / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
 

@@ -95,8 +95,10 @@ def example_robot_data_urdfs() -> dict[str, Path]:
             continue
         for p in ps:  # 'ur3.urdf' beside 'ur3_robot.urdf': keep the full stems
             same_stem = [o for o in paths if o.stem == p.stem]
-            key = p.stem if len(same_stem) == 1 else (
-                f"{p.parents[1].name.removesuffix('_description')}/{p.stem}"
+            key = (
+                p.stem
+                if len(same_stem) == 1
+                else (f"{p.parents[1].name.removesuffix('_description')}/{p.stem}")
             )
             out[key] = p
     return dict(sorted(out.items()))
@@ -145,7 +147,9 @@ def check_urdf(urdf: Path, package_dirs: list[Path], field: str = "robot.urdf"):
     except Exception as exc:  # yourdfpy raises bare ValueErrors for broken trees
         raise RobotError(f"URDF {urdf} cannot be parsed: {exc}", field) from None
     if not robot.validate():
-        raise RobotError(f"URDF {urdf} is not a valid robot model: {'; '.join(robot.errors)}", field)
+        raise RobotError(
+            f"URDF {urdf} is not a valid robot model: {'; '.join(robot.errors)}", field
+        )
     for link in robot.robot.links:
         for visual in link.visuals:
             mesh = visual.geometry.mesh if visual.geometry is not None else None
@@ -255,7 +259,9 @@ class Robot:
         chosen = list(movable) if names is None else list(names)
         for jn in chosen:
             if jn not in types:
-                raise RobotError(f"unknown joint '{jn}'. Joints available: {listing}", "robot.joints")
+                raise RobotError(
+                    f"unknown joint '{jn}'. Joints available: {listing}", "robot.joints"
+                )
             if jn in mimic:
                 raise RobotError(
                     f"joint '{jn}' is a mimic joint and cannot be actuated; choose the "
@@ -272,7 +278,9 @@ class Robot:
             raise RobotError(f"joint names repeat in {chosen}", "robot.joints")
         for jn in locked:
             if jn not in types:
-                raise RobotError(f"unknown joint '{jn}'. Joints available: {listing}", "robot.locked")
+                raise RobotError(
+                    f"unknown joint '{jn}'. Joints available: {listing}", "robot.locked"
+                )
             if jn in chosen:
                 raise RobotError(f"joint '{jn}' is both actuated and locked", "robot.locked")
         q_lock = pin.neutral(full)
@@ -363,7 +371,9 @@ class Robot:
 
     def describe(self) -> str:
         """A short multi-line description (for ``voltage-asmc validate``)."""
-        lines = [f"robot {self.model.name or self.urdf.stem} ({self.urdf}), {self.n} actuated joints:"]
+        lines = [
+            f"robot {self.model.name or self.urdf.stem} ({self.urdf}), {self.n} actuated joints:"
+        ]
         for j in self.joints:
             lines.append(
                 f"  {j.name:<24} {j.type:<10} limits [{j.lower:g}, {j.upper:g}] {j.unit}, "

@@ -57,8 +57,9 @@ def build(config: Config) -> Setup:
         q0 = per_joint(config.initial.q, n, "initial.q", file=src)
         v0 = per_joint(config.initial.q_dot, n, "initial.q_dot", file=src)
         i0 = per_joint(config.initial.Ia, n, "initial.Ia", file=src)
-        ctx = ControllerContext(n, config.simulation.control_period, motors.U_max,
-                                tuple(robot.names))
+        ctx = ControllerContext(
+            n, config.simulation.control_period, motors.U_max, tuple(robot.names)
+        )
         controller = make_controller(config.controller.type, config.controller_params(), ctx, src)
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
@@ -235,6 +236,8 @@ def _run_setup(setup: Setup, progress: Progress | None):
         sim.step,
         max_speed=sim.max_speed,
         joint_names=setup.robot.names,
+        progress=progress,
+    )
 
 
 def simulate(config: Config | Setup, progress: Progress | None = None) -> Result:
@@ -256,7 +259,12 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
         raise SimulationError(f"{cfg.source}: {exc}", exc.time, exc.joint) from None
     wall = time.perf_counter() - start
     metrics = compute_metrics(
-        t, signals["q"], signals["q_d"], signals["U"], signals["U_cmd"], setup.motors.U_max,
+        t,
+        signals["q"],
+        signals["q_d"],
+        signals["U"],
+        signals["U_cmd"],
+        setup.motors.U_max,
         cfg.metrics.steady_after,
     )
     metrics.update(

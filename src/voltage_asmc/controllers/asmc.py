@@ -24,9 +24,9 @@ import numpy as np
 from pydantic import Field
 
 from ..basis import BASES, make_basis
+from ..config import PerJointNonNegative, PerJointPositive
 from . import register
 from .base import Controller, ControllerParams, Reference
-from ..config import PerJointNonNegative, PerJointPositive
 
 
 class ASMCParams(ControllerParams):
