@@ -45,7 +45,7 @@ def metrics_table(metrics: dict, title: str | None = None) -> Table:
     table.add_column("metric", no_wrap=True)
     table.add_column("unit", no_wrap=True)
     units = metrics.get("joint_units") or ["rad"] * len(metrics["joint_names"])
-    for name, unit in zip(metrics["joint_names"], units):
+    for name, unit in zip(metrics["joint_names"], units, strict=True):
         table.add_column(f"{name} [{unit}]", justify="right", no_wrap=True)
     for key, (unit, _) in METRICS.items():
         if key in metrics:
