@@ -13,6 +13,7 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from . import __version__
@@ -46,7 +47,7 @@ def metrics_table(metrics: dict, title: str | None = None) -> Table:
     table.add_column("unit", no_wrap=True)
     units = metrics.get("joint_units") or ["rad"] * len(metrics["joint_names"])
     for name, unit in zip(metrics["joint_names"], units, strict=True):
-        table.add_column(f"{name} [{unit}]", justify="right", no_wrap=True)
+        table.add_column(escape(f"{name} [{unit}]"), justify="right", no_wrap=True)
     for key, (unit, _) in METRICS.items():
         if key in metrics:
             shown_unit = unit.replace("{q}", "q-unit")
