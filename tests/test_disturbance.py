@@ -1,0 +1,177 @@
+"""External disturbance d(t) [V] of the voltage equation (3) (Fig. 3: "a pulse signal").
+
+Written-out references (per joint i):
+
+    pulse: d_i = a_i if start_i <= t < start_i + width_i (edges: on at start, off at end),
+           repeated every period_i when a period is given, 0 before start_i
+    step:  d_i = a_i for t >= start_i
+    sine:  d_i = offset_i + a_i sin(2 pi f_i (t - start_i) + phase_i) for t >= start_i
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from voltage_asmc import ConfigError
+from voltage_asmc import config as C
+from voltage_asmc.disturbance import Disturbance, Pulse, Sine, Step, make_disturbance
+
+# exactly representable times, so that the edges are tested exactly
+AMP = np.array([2.0, -1.0, 0.5])
+START = np.array([0.5, 1.0, 2.0])
+WIDTH = np.array([0.25, 0.5, 1.0])
+PERIOD = np.array([1.0, 2.0, 4.0])
+
+
+def expected_pulse(t, period=None):
+    out = np.zeros(3)
+    for i in range(3):
+        tau = t - START[i]
+        if tau >= 0 and period is not None:
+            tau = tau % period[i]
+        out[i] = AMP[i] if 0 <= tau < WIDTH[i] else 0.0
+    return out
+
+
+PULSE_TIMES = [0.0, 0.49, 0.5, 0.6, 0.75, 0.99, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5,
+               4.0, 5.5, 6.0, 6.2, 9.0]  # fmt: skip
+
+
+@pytest.mark.parametrize("t", PULSE_TIMES)
+def test_pulse_single(t):
+    """One rectangular pulse per joint: on at t = start (inclusive), off at start + width."""
+    d = Pulse(AMP, START, WIDTH)(t)
+    assert d.shape == (3,)
+    np.testing.assert_array_equal(d, expected_pulse(t))
+
+
+def test_pulse_edges():
+    """Edges of joint 0's pulse [0.5, 0.75): values just inside and outside each edge."""
+    p = Pulse(AMP, START, WIDTH)
+    eps = 1e-9
+    assert p(0.5 - eps)[0] == 0.0
+    assert p(0.5)[0] == 2.0
+    assert p(0.75 - eps)[0] == 2.0
+    assert p(0.75)[0] == 0.0
+    assert p(100.0)[0] == 0.0  # no period: a single pulse
+
+
+@pytest.mark.parametrize("t", PULSE_TIMES)
+def test_pulse_periodic(t):
+    """With a period the pulse repeats at start + k period; nothing before start."""
+    d = Pulse(AMP, START, WIDTH, PERIOD)(t)
+    np.testing.assert_array_equal(d, expected_pulse(t, PERIOD))
+
+
+def test_pulse_periodic_repeats():
+    """Joint 1 (start 1, width 0.5, period 2): on in [1, 1.5), [3, 3.5), [5, 5.5), ..."""
+    p = Pulse(AMP, START, WIDTH, PERIOD)
+    for k in range(5):
+        t0 = 1.0 + 2.0 * k
+        assert p(t0)[1] == -1.0
+        assert p(t0 + 0.25)[1] == -1.0
+        assert p(t0 + 0.5)[1] == 0.0
+        assert p(t0 + 1.0)[1] == 0.0
+    assert p(0.999)[1] == 0.0
+
+
+def test_pulse_array_time():
+    """An array t of shape (N,) gives shape (N, n), row i = d(t[i])."""
+    ts = np.array(PULSE_TIMES)
+    for period in (None, PERIOD):
+        d = Pulse(AMP, START, WIDTH, period)(ts)
+        assert d.shape == (len(ts), 3)
+        np.testing.assert_array_equal(d, np.array([expected_pulse(t, period) for t in ts]))
+
+
+@pytest.mark.parametrize("t", [0.0, 0.4999, 0.5, 0.9, 1.0, 1.5, 2.0, 7.0])
+def test_step(t):
+    """d_i = a_i for t >= start_i (inclusive), 0 before."""
+    d = Step(AMP, START)(t)
+    np.testing.assert_array_equal(d, np.where(t >= START, AMP, 0.0))
+
+
+@pytest.mark.parametrize("t", [0.0, 0.3, 0.5, 1.0, 1.7, 2.0, 2.25, 5.0])
+def test_sine(t):
+    """d_i = offset_i + a_i sin(2 pi f_i (t - start_i) + phase_i) for t >= start_i, else 0."""
+    freq = np.array([1.0, 0.5, 2.0])
+    phase = np.array([0.0, np.pi / 2, 1.0])
+    offset = np.array([0.1, 0.0, -0.2])
+    d = Sine(AMP, freq, phase, offset, START)(t)
+    expected = [
+        offset[i] + AMP[i] * np.sin(2 * np.pi * freq[i] * (t - START[i]) + phase[i])
+        if t >= START[i]
+        else 0.0
+        for i in range(3)
+    ]
+    np.testing.assert_allclose(d, expected, rtol=1e-13, atol=1e-13)
+
+
+def test_sine_hand_values():
+    """At t = start + 1/(4 f) the phase-0 sine reaches its peak offset + a."""
+    s = Sine(np.array([2.0]), np.array([0.5]), np.array([0.0]), np.array([1.0]), np.array([3.0]))
+    np.testing.assert_allclose(s(3.5), [3.0], rtol=1e-14)
+    np.testing.assert_allclose(s(3.0), [1.0], rtol=1e-14)
+    np.testing.assert_array_equal(s(2.99), [0.0])
+
+
+def test_no_disturbance():
+    """type: none gives d = 0 of shape (n,) or (N, n)."""
+    d = make_disturbance(C.NoDisturbance(type="none"), 4)
+    assert type(d) is Disturbance
+    np.testing.assert_array_equal(d(1.0), np.zeros(4))
+    np.testing.assert_array_equal(d(np.arange(5.0)), np.zeros((5, 4)))
+
+
+def test_make_pulse_from_config_defaults():
+    """The project default (paper-notes): 2 V on every motor from 10 s to 12 s."""
+    d = make_disturbance(C.PulseDisturbance(type="pulse"), 3)
+    assert isinstance(d, Pulse) and d.period is None
+    np.testing.assert_array_equal(d(9.999), np.zeros(3))
+    np.testing.assert_array_equal(d(10.0), np.full(3, 2.0))
+    np.testing.assert_array_equal(d(11.999), np.full(3, 2.0))
+    np.testing.assert_array_equal(d(12.0), np.zeros(3))
+
+
+def test_make_pulse_from_config_per_joint_and_period():
+    """Per-joint lists and an optional scalar period broadcast to every joint."""
+    cfg = C.PulseDisturbance(type="pulse", amplitude=list(AMP), start=list(START),
+                             width=list(WIDTH), period=list(PERIOD))  # fmt: skip
+    d = make_disturbance(cfg, 3)
+    for t in PULSE_TIMES:
+        np.testing.assert_array_equal(d(t), expected_pulse(t, PERIOD))
+    d = make_disturbance(C.PulseDisturbance(type="pulse", start=1.0, width=1.0, period=3.0), 2)
+    np.testing.assert_array_equal(d.period, [3.0, 3.0])
+    np.testing.assert_array_equal(d(4.5), [2.0, 2.0])
+    np.testing.assert_array_equal(d(3.5), [0.0, 0.0])
+
+
+def test_make_step_and_sine_from_config():
+    """step and sine configs build Step / Sine with per-joint values."""
+    step = make_disturbance(C.StepDisturbance(type="step", amplitude=[1.0, -2.0], start=1.0), 2)
+    assert isinstance(step, Step)
+    np.testing.assert_array_equal(step(1.0), [1.0, -2.0])
+    np.testing.assert_array_equal(step(0.5), [0.0, 0.0])
+    sine = make_disturbance(
+        C.SineDisturbance(type="sine", amplitude=1.0, frequency=[1.0, 0.25], start=0.0), 2
+    )
+    assert isinstance(sine, Sine)
+    np.testing.assert_allclose(sine(1.0), [0.0, 1.0], atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    "cfg, field",
+    [
+        (C.PulseDisturbance(type="pulse", amplitude=[1.0, 2.0]), "disturbance.amplitude"),
+        (C.PulseDisturbance(type="pulse", period=[1.0, 2.0, 3.0, 4.0]), "disturbance.period"),
+        (C.StepDisturbance(type="step", start=[0.0, 1.0]), "disturbance.start"),
+        (C.SineDisturbance(type="sine", frequency=[1.0, 2.0]), "disturbance.frequency"),
+    ],
+)
+def test_make_disturbance_wrong_length(cfg, field):
+    """A per-joint list of the wrong length raises ConfigError naming the field."""
+    with pytest.raises(ConfigError) as info:
+        make_disturbance(cfg, 3)
+    assert info.value.field == field
+    assert field in str(info.value)

@@ -1,0 +1,231 @@
+"""Plants: energy balance of the coupled SCARA + DC-motor plant, eqs. (1)-(3), and the
+closed-form double integrator.
+
+Energy balance of eqs. (1)-(3). Multiply eq. (3), L Ia_dot = U - R Ia - Km/r q_dot - d,
+by Ia and the motor-side eq. (1)+(2), (D + Jm/r^2) q_ddot + C q_dot + G
+= Km/r Ia - Bm/r^2 q_dot, by q_dot; add them and use q_dot^T (D_dot - 2C) q_dot = 0:
+
+    sum((U - d) Ia) = sum(R Ia^2) + sum(Bm/r^2 q_dot^2) + dE/dt,
+    E = 1/2 q_dot^T (D + Jm/r^2) q_dot + V(q) + sum(1/2 L Ia^2),  V = -m3 g q3 + const.
+
+The test integrates the plant with RK4 and checks the integrated form
+E(T) - E(0) = int_0^T [input power - losses] dt. E is computed here from an
+analytic D(q) (planar two-link arm + quill, inertias read from the URDF), not
+from Pinocchio.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from voltage_asmc.integrators import rk4_step
+from voltage_asmc.motor import Motors
+from voltage_asmc.plant import DoubleIntegrator, ElectricRobot
+from voltage_asmc.robot import Robot
+
+ROOT = Path(__file__).parents[1]
+URDF = ROOT / "urdf" / "scara.urdf"
+G0 = 9.81
+N = 3
+# Section V of the paper, the same motor on every joint
+PAPER_MOTOR = dict(R=1.26, L=0.001, Km=0.26, Jm=2e-4, Bm=1e-3, r=0.01, U_max=40.0)
+
+# prescribed smooth inputs (U(0) = 0, so Ia stays smooth from Ia(0) = 0)
+U_AMP = np.array([3.0, -2.0, 4.0])  # [V]
+U_W = np.array([5.0, 7.0, 11.0])  # [rad/s]
+D_AMP = np.array([0.5, 0.3, -0.4])  # [V]
+D_PHASE = np.array([0.0, 1.0, 2.0])  # [rad]
+
+
+def U_of(t):
+    return U_AMP * np.sin(U_W * t)
+
+
+def d_of(t):
+    return D_AMP * np.sin(3.0 * t + D_PHASE)
+
+
+def paper_motors(n: int = N) -> Motors:
+    return Motors(**{k: np.full(n, v) for k, v in PAPER_MOTOR.items()})
+
+
+@pytest.fixture(scope="module")
+def robot() -> Robot:
+    return Robot(URDF)
+
+
+@pytest.fixture(scope="module")
+def plant(robot) -> ElectricRobot:
+    return ElectricRobot(robot, paper_motors())
+
+
+@pytest.fixture(scope="module")
+def D_of():
+    """Analytic SCARA D(q) (see tests/test_robot.py) from the URDF's own inertials."""
+    root = ET.parse(URDF).getroot()
+    links = {link.get("name"): link.find("inertial") for link in root.findall("link")}
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    m = [float(links[f"link{i}"].find("mass").get("value")) for i in (1, 2, 3)]
+    c = [float(links[f"link{i}"].find("origin").get("xyz").split()[0]) for i in (1, 2)]
+    izz = [float(links[f"link{i}"].find("inertia").get("izz")) for i in (1, 2, 3)]
+    a1 = float(joints["joint2"].find("origin").get("xyz").split()[0])
+    a2 = float(joints["joint3"].find("origin").get("xyz").split()[0])
+    alpha = (
+        izz[0] + m[0] * c[0] ** 2 + izz[1] + m[1] * (a1**2 + c[1] ** 2)
+        + izz[2] + m[2] * (a1**2 + a2**2)
+    )  # fmt: skip
+    beta = a1 * (m[1] * c[1] + m[2] * a2)
+    delta = izz[1] + m[1] * c[1] ** 2 + izz[2] + m[2] * a2**2
+
+    def D(q):
+        c2 = np.cos(q[1])
+        return np.array(
+            [[alpha + 2 * beta * c2, delta + beta * c2, 0], [delta + beta * c2, delta, 0],
+             [0, 0, m[2]]]
+        )  # fmt: skip
+
+    D.m3, D.beta = m[2], beta
+    return D
+
+
+def stored_energy(D_of, x) -> float:
+    """E = 1/2 q_dot^T (D + Jm/r^2) q_dot - m3 g q3 + sum 1/2 L Ia^2 (independent of src)."""
+    p = PAPER_MOTOR
+    q, v, Ia = x[:N], x[N : 2 * N], x[2 * N :]
+    M = D_of(q) + np.eye(N) * p["Jm"] / p["r"] ** 2
+    return 0.5 * v @ M @ v - D_of.m3 * G0 * q[2] + 0.5 * p["L"] * np.sum(Ia**2)
+
+
+@pytest.fixture(scope="module")
+def trajectory(plant):
+    """RK4 at h = 1e-4 s over 0.5 s from rest under U(t), d(t); states on the grid."""
+    h, steps = 1e-4, 5000
+    x = plant.initial_state([0.2, -0.4, 0.1], [0.0, 0.0, 0.0])
+
+    def f(t, x):
+        return plant.derivative(t, x, U_of(t), d_of(t))
+
+    xs = np.empty((steps + 1, x.size))
+    xs[0] = x
+    for k in range(steps):
+        xs[k + 1] = x = rk4_step(f, k * h, x, h)
+    return h, np.arange(steps + 1) * h, xs
+
+
+def _powers(ts, xs):
+    p = PAPER_MOTOR
+    v, Ia = xs[:, N : 2 * N], xs[:, 2 * N :]
+    P_in = np.sum((U_of(ts[:, None]) - d_of(ts[:, None])) * Ia, axis=1)
+    P_R = np.sum(p["R"] * Ia**2, axis=1)
+    P_B = np.sum(p["Bm"] / p["r"] ** 2 * v**2, axis=1)
+    return P_in, P_R, P_B
+
+
+def _trapezoid(y, h):
+    return h * (np.sum(y) - 0.5 * (y[0] + y[-1]))
+
+
+def test_energy_balance(trajectory, D_of):
+    """Integrated power balance of eqs. (1)-(3):
+    E(T) - E(0) = int (U - d) Ia - R Ia^2 - Bm/r^2 q_dot^2 dt (trapezoid, and its Romberg
+    extrapolation from the h and 2h grids)."""
+    h, ts, xs = trajectory
+    P_in, P_R, P_B = _powers(ts, xs)
+    net = P_in - P_R - P_B
+    dE = stored_energy(D_of, xs[-1]) - stored_energy(D_of, xs[0])
+    W_h = _trapezoid(net, h)
+    W_2h = _trapezoid(net[::2], 2 * h)
+    W_romberg = (4 * W_h - W_2h) / 3
+    # trapezoid error is O(h^2): ~2e-5 relative here; Romberg is O(h^4): ~2e-7
+    np.testing.assert_allclose(W_h, dE, rtol=5e-5)
+    np.testing.assert_allclose(W_romberg, dE, rtol=1e-6)
+    # every term matters: leaving out friction or copper loss would break it by far more
+    tol = 1e-6 * abs(dE)
+    assert _trapezoid(P_B, h) > 1e3 * tol
+    assert _trapezoid(P_R, h) > 1e3 * tol
+    assert abs(dE) > 1e-3  # [J]: the arm really moved / stored energy
+
+
+def test_energy_method_matches_independent(plant, trajectory, D_of):
+    """ElectricRobot.energy (E of the balance above) equals the analytic E up to V's constant."""
+    _, _, xs = trajectory
+    ref = xs[0]
+    for x in xs[:: len(xs) // 10]:
+        np.testing.assert_allclose(
+            plant.energy(x) - plant.energy(ref),
+            stored_energy(D_of, x) - stored_energy(D_of, ref),
+            rtol=1e-10,
+            atol=1e-12,
+        )
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_derivative_is_eqs_1_to_3(plant, D_of, seed):
+    """x_dot of ElectricRobot written out: eq. (3) for Ia_dot, and
+    (D + Jm/r^2) q_ddot + C q_dot + G = Km/r Ia - Bm/r^2 q_dot with the analytic D, G."""
+    rng = np.random.default_rng(seed)
+    q = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0, 1)])
+    v = rng.uniform(-1, 1, N)
+    Ia = rng.uniform(-3, 3, N)
+    U, d = rng.uniform(-40, 40, N), rng.uniform(-2, 2, N)
+    p = PAPER_MOTOR
+    x_dot = plant.derivative(0.0, np.concatenate((q, v, Ia)), U, d)
+    np.testing.assert_allclose(x_dot[:N], v, rtol=0, atol=0)
+    Ia_dot = (U - p["R"] * Ia - p["Km"] / p["r"] * v - d) / p["L"]
+    np.testing.assert_allclose(x_dot[2 * N :], Ia_dot, rtol=1e-12, atol=1e-9)
+    # residual of the motor-side eq. (1)+(2) with analytic D, C q_dot, G
+    Cqd = D_of.beta * np.sin(q[1]) * np.array([-(2 * v[0] * v[1] + v[1] ** 2), v[0] ** 2, 0.0])
+    G = np.array([0.0, 0.0, -D_of.m3 * G0])
+    M = D_of(q) + np.eye(N) * p["Jm"] / p["r"] ** 2
+    tau = p["Km"] / p["r"] * Ia - p["Bm"] / p["r"] ** 2 * v
+    np.testing.assert_allclose(M @ x_dot[N : 2 * N] + Cqd + G, tau, rtol=1e-10, atol=1e-9)
+
+
+def test_electric_robot_rejects_wrong_motor_count(robot):
+    """One motor per joint (paper-notes: every motor constant is per joint)."""
+    with pytest.raises(ValueError, match="2 motors for 3 joints"):
+        ElectricRobot(robot, paper_motors(2))
+
+
+def test_electric_robot_keeps_robot_model_clean(robot, plant):
+    """The armature Jm/r^2 goes into the plant's model copy, not into the robot's D(q)."""
+    np.testing.assert_allclose(plant.model.armature, np.full(N, 2.0), rtol=1e-12)
+    np.testing.assert_allclose(robot.model.armature, np.zeros(N), atol=0)
+
+
+# ----------------------------------------------------------------- double integrator
+
+
+@pytest.mark.parametrize(
+    "q0, v0, U, d",
+    [
+        ([0.0], [0.0], [1.0], [0.0]),
+        ([0.1, -0.2, 0.3], [1.0, 0.0, -2.0], [2.0, -1.0, 0.5], [0.5, 0.25, -1.0]),
+    ],
+)
+def test_double_integrator_closed_form(q0, v0, U, d):
+    """q_ddot = U - d: q(t) = q0 + v0 t + (U - d) t^2 / 2, q_dot(t) = v0 + (U - d) t.
+    RK4 is exact on this polynomial solution (up to rounding)."""
+    q0, v0, U, d = map(np.asarray, (q0, v0, U, d))
+    n = q0.size
+    plant = DoubleIntegrator(n)
+    assert plant.state_size == 2 * n
+    x = plant.initial_state(q0, v0)
+    h, steps = 0.01, 150
+    for k in range(steps):
+        x = rk4_step(lambda t, x: plant.derivative(t, x, U, d), k * h, x, h)
+    t = steps * h
+    np.testing.assert_allclose(x[:n], q0 + v0 * t + (U - d) * t**2 / 2, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(x[n:], v0 + (U - d) * t, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(plant.acceleration(0.0, x, U, d), U - d, rtol=0, atol=0)
+
+
+def test_initial_state_layout(plant):
+    """x = [q, q_dot, Ia] for ElectricRobot (extra block 'Ia')."""
+    x = plant.initial_state([1, 2, 3], [4, 5, 6], {"Ia": np.array([7, 8, 9])})
+    np.testing.assert_array_equal(x, np.arange(1, 10, dtype=float))
+    assert plant.state_size == 9
