@@ -81,3 +81,45 @@ def test_orthogonality():
     Z = np.array([legendre(x, m) for x in nodes])  # (nodes, m + 1)
     gram = Z.T @ (weights[:, None] * Z)
     np.testing.assert_allclose(gram, np.diag(2.0 / (2 * np.arange(m + 1) + 1)), atol=1e-14)
+
+
+# ---------------------------------------------------------------- other orthogonal bases
+
+
+@pytest.mark.parametrize("m", range(0, 9))
+def test_chebyshev_recurrence_matches_numpy(m):
+    """T_{i+1} = 2 x T_i - T_{i-1} against numpy.polynomial.chebyshev.chebval."""
+    from numpy.polynomial import chebyshev as C
+
+    from voltage_asmc.basis import chebyshev
+
+    for x in np.linspace(-1, 1, 25):
+        expected = [C.chebval(x, np.eye(m + 1)[i]) for i in range(m + 1)]
+        np.testing.assert_allclose(chebyshev(x, m), expected, rtol=1e-12, atol=1e-13)
+
+
+def test_chebyshev_closed_form_cos():
+    """T_i(cos a) = cos(i a)."""
+    from voltage_asmc.basis import chebyshev
+
+    a = 0.7
+    np.testing.assert_allclose(chebyshev(np.cos(a), 6), np.cos(np.arange(7) * a), atol=1e-13)
+
+
+@pytest.mark.parametrize("harmonics", [0, 1, 3])
+def test_fourier_basis_closed_form(harmonics):
+    """Psi = [1, cos(k w t), sin(k w t)] for k = 1..m; orthogonal over one period."""
+    from voltage_asmc.basis import Fourier
+
+    w = np.pi / 14
+    b = Fourier(harmonics, w)
+    assert b.size == 2 * harmonics + 1
+    t = 3.3
+    expected = [1.0]
+    for k in range(1, harmonics + 1):
+        expected += [np.cos(k * w * t), np.sin(k * w * t)]
+    np.testing.assert_allclose(b.evaluate(t), expected, atol=1e-15)
+    ts = np.linspace(0, 2 * np.pi / w, 4001)[:-1]
+    G = np.array([b.evaluate(x) for x in ts])
+    gram = G.T @ G / len(ts)
+    np.testing.assert_allclose(gram, np.diag([1.0] + [0.5] * (2 * harmonics)), atol=1e-12)

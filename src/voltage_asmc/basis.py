@@ -3,7 +3,9 @@
 A basis maps time t [s] to the regressor Psi(t) of length m + 1 (shared by
 all joints, paper-notes "Symbols and shapes"). The paper uses Legendre
 polynomials zeta_0..zeta_m of x = sin(omega0 t), which maps [0, inf) into
-[-1, 1]. New bases subclass :class:`Basis` and register in :data:`BASES`.
+[-1, 1]. Chebyshev polynomials of the same x and a Fourier series in
+omega0 t are the alternatives (``controller.basis``). New bases subclass
+:class:`Basis` and register in :data:`BASES`.
 """
 
 from __future__ import annotations
@@ -47,7 +49,44 @@ class Legendre(Basis):
         return legendre(np.sin(self.omega0 * t), self.m, out)
 
 
-BASES: dict[str, type[Basis]] = {"legendre": Legendre}
+def chebyshev(x: float, m: int, out: np.ndarray | None = None) -> np.ndarray:
+    """T_0(x) .. T_m(x), Chebyshev polynomials of the first kind:
+    T_{i+1} = 2 x T_i - T_{i-1}, T_0 = 1, T_1 = x."""
+    z = np.empty(m + 1) if out is None else out
+    z[0] = 1.0
+    if m >= 1:
+        z[1] = x
+    for i in range(1, m):
+        z[i + 1] = 2 * x * z[i] - z[i - 1]
+    return z
+
+
+class Chebyshev(Basis):
+    """Chebyshev polynomials (first kind) of x = sin(omega0 t), the estimator of [33]."""
+
+    def evaluate(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
+        return chebyshev(np.sin(self.omega0 * t), self.m, out)
+
+
+class Fourier(Basis):
+    """Truncated Fourier series in omega0 t with m harmonics (the estimator of [26]):
+    Psi = [1, cos(w t), sin(w t), ..., cos(m w t), sin(m w t)], length 2m + 1."""
+
+    def __init__(self, terms: int, omega0: float):
+        super().__init__(terms, omega0)
+        self.size = 2 * self.m + 1
+        self._k = np.arange(1, self.m + 1, dtype=float)
+
+    def evaluate(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
+        z = np.empty(self.size) if out is None else out
+        z[0] = 1.0
+        angle = self._k * (self.omega0 * t)
+        z[1::2] = np.cos(angle)
+        z[2::2] = np.sin(angle)
+        return z
+
+
+BASES: dict[str, type[Basis]] = {"legendre": Legendre, "chebyshev": Chebyshev, "fourier": Fourier}
 
 
 def make_basis(name: str, terms: int, omega0: float) -> Basis:

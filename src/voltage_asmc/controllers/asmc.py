@@ -38,7 +38,8 @@ class ASMCParams(ControllerParams):
     vartheta: PerJointNonNegative = 1.0  # eps_hat adaptation rate, eq. (27)
     k: PerJointNonNegative = 1.0  # robust term gain, eq. (25) [V s/rad]
     omega0: float = Field(math.pi / 14, gt=0)  # x = sin(omega0 t) [rad/s]
-    terms: int = Field(4, ge=0, le=50)  # m: Legendre terms zeta_0..zeta_m
+    # m: polynomial degree (zeta_0..zeta_m) or, for fourier, the number of harmonics
+    terms: int = Field(4, ge=0, le=50)
     basis: Literal[tuple(BASES)] = "legendre"  # type: ignore[valid-type]
 
 
