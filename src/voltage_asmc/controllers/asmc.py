@@ -21,10 +21,11 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from ..basis import BASES, make_basis
 from ..config import PerJointNonNegative, PerJointPositive
+from ..switching import Switching, make_switch
 from . import register
 from .base import Controller, ControllerParams, Reference
 
@@ -41,6 +42,14 @@ class ASMCParams(ControllerParams):
     # m: polynomial degree (zeta_0..zeta_m) or, for fourier, the number of harmonics
     terms: int = Field(4, ge=0, le=50)
     basis: Literal[tuple(BASES)] = "legendre"  # type: ignore[valid-type]
+    switching: Switching = "sign"  # sign() of eq. (18), or a boundary layer
+    phi: float = Field(0.0, ge=0)  # boundary-layer width [rad/s | m/s]
+
+    @model_validator(mode="after")
+    def _layer_width(self) -> ASMCParams:
+        if self.switching != "sign" and self.phi <= 0:
+            raise ValueError(f"switching '{self.switching}' needs phi > 0")
+        return self
 
 
 @register
@@ -65,6 +74,7 @@ class ASMC(Controller):
         self.vartheta = self.gain("vartheta")
         self.k = self.gain("k")
         self.basis = make_basis(params.basis, params.terms, params.omega0)
+        self.switch = make_switch(params.switching, params.phi)
         n, size = self.n, self.basis.size
         self.P_hat = np.zeros((size, n))
         self.eps_hat = np.zeros(n)
@@ -89,7 +99,7 @@ class ASMC(Controller):
         s = e_dot + self.lam * e  # eq. (9)
         psi = self.basis.evaluate(t, self._psi)
         Y_hat = psi @ self.P_hat  # eq. (16), one column per joint
-        d_hat = self.rho_hat * np.sign(s)  # eq. (18)
+        d_hat = self.rho_hat * self.switch(s)  # eq. (18)
         U_r = self.eps_hat + self.k * s  # eq. (25)
         U = ref.q_ddot + Y_hat + d_hat + self.lam * e_dot + U_r  # eq. (12)
 

@@ -1,0 +1,32 @@
+"""Switching functions for the sign() terms of sliding-mode controllers.
+
+``sign`` is the paper's discontinuous switch. ``sat`` and ``tanh`` replace it
+inside a boundary layer of width ``phi`` (same units as the sliding variable):
+sat(s / phi) is linear for |s| < phi, tanh(s / phi) is smooth everywhere. Both
+tend to sign(s) as phi -> 0 and trade chattering for a residual error of
+order phi.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Literal
+
+import numpy as np
+
+Switching = Literal["sign", "sat", "tanh"]
+
+
+def make_switch(kind: Switching = "sign", phi: float = 0.0) -> Callable[[np.ndarray], np.ndarray]:
+    """The function s -> switch(s) of the given kind and boundary-layer width phi (> 0
+    for sat and tanh)."""
+    if kind == "sign":
+        return np.sign
+    if not phi > 0:
+        raise ValueError(f"switching '{kind}' needs a boundary-layer width phi > 0, got {phi}")
+    inv = 1.0 / phi
+    if kind == "sat":
+        return lambda s: np.clip(s * inv, -1.0, 1.0)
+    if kind == "tanh":
+        return lambda s: np.tanh(s * inv)
+    raise ValueError(f"unknown switching '{kind}'; allowed: sign, sat, tanh")
