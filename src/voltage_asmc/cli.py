@@ -1,6 +1,6 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``validate``, ``robots``. Bad input prints one
+Commands: ``simulate``, ``compare``, ``validate``, ``robots``. Bad input prints one
 paragraph naming the file and field and exits with code 2; a diverging
 simulation exits with code 3; nothing is written in either case.
 """
@@ -84,6 +84,53 @@ def simulate(
     m = result.metrics
     print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))
     out.print(f"results written to {folder}")
+
+
+@app.command()
+def compare(
+    config: Annotated[Path, typer.Argument(help="YAML config, e.g. configs/scara.yaml")],
+    controllers: Annotated[
+        str,
+        typer.Option(
+            "--controllers",
+            help="Comma-separated controller types; gains from the config's controllers: "
+            "section, else the paper's values.",
+        ),
+    ] = "asmc,smc,dsmc",
+    out_dir: Annotated[
+        Path | None,
+        typer.Option("--out", help="Output folder (default: <output.dir>-compare)"),
+    ] = None,
+    overrides: SetOption = None,
+) -> None:
+    """Run several controllers on the same setup; write one result folder each,
+    comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
+    from .compare import default_out_dir, parse_controllers, run_comparison, write_comparison
+    from .config import load_config
+    from .progress import DelayedProgress
+
+    names = parse_controllers(controllers)
+    cfg = load_config(config, overrides)
+    target = out_dir if out_dir is not None else default_out_dir(cfg)
+    bars: dict[str, DelayedProgress] = {}
+
+    def progress(name: str, done: int, total: int) -> None:
+        if name not in bars:
+            bars[name] = DelayedProgress(f"{name}: simulating {cfg.simulation.duration:g} s", err)
+        bars[name](done, total)
+        if done >= total:
+            bars[name].close()
+
+    try:
+        results = run_comparison(cfg, names, progress=progress)
+    finally:
+        for bar in bars.values():
+            bar.close()
+    title = f"{', '.join(names)} on {config}"
+    folder = write_comparison(results, target, title=title)
+    # stdout is exactly comparison.md (so `compare ... > table.md` is the same file)
+    typer.echo((folder / "comparison.md").read_text(), nl=False)
+    err.print(f"results written to {folder}", highlight=False)
 
 
 @app.command()

@@ -2,7 +2,8 @@
 
 A config is a YAML file with the sections ``robot``, ``motors``,
 ``controller``, ``trajectory``, ``disturbance``, ``initial``, ``simulation``,
-``metrics`` and ``output``. Every per-joint value accepts a scalar (the same
+``metrics``, ``output`` and ``controllers`` (gains per controller type, read
+by ``compare``). Every per-joint value accepts a scalar (the same
 for every joint) or a list of length n; lengths are checked when the robot is
 known (:func:`per_joint`). Unknown keys are errors with a did-you-mean.
 Controller gains are validated by the controller's own parameter model
@@ -19,7 +20,14 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from .errors import ConfigError
 
@@ -179,13 +187,63 @@ class Config(_Section):
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     metrics: MetricsConfig = Field(default_factory=MetricsConfig)
     output: OutputConfig = Field(default_factory=OutputConfig)
+    #: gains per controller type for ``compare`` (``{smc: {lambda: 10, gamma: 10}, ...}``)
+    controllers: dict[str, dict[str, Any] | None] = Field(default_factory=dict)
     source: Path | None = Field(default=None, exclude=True)
+
+    @field_validator("controllers", mode="before")
+    @classmethod
+    def _controllers_mapping(cls, value: Any) -> Any:
+        hint = "e.g. controllers: {smc: {lambda: 10, gamma: 10}, dsmc: {L: 10}}"
+        if value is None:
+            return {}
+        if not isinstance(value, dict):
+            raise ValueError(f"must map controller types to their gains ({hint})")
+        for name, block in value.items():
+            if block is not None and not isinstance(block, dict):
+                raise ValueError(
+                    f"the gains of '{name}' must be a mapping of gain names to values ({hint}), "
+                    f"got {block!r}"
+                )
+        return value
 
     def controller_params(self) -> BaseModel:
         """The active controller's validated parameter model."""
         from .controllers import params_for
 
         return params_for(self.controller, field="controller", file=self.source)
+
+    def gains_for(self, name: str) -> BaseModel:
+        """Validated gains of controller ``name`` for ``compare``.
+
+        Taken from ``controllers.<name>`` if present, else from ``controller:``
+        if that is the same type, else the controller's defaults (the paper's
+        values). Raises :class:`ConfigError` naming ``controllers.<name>.<key>``.
+        """
+        from .controllers import controller_class, params_for
+
+        if name in self.controllers:
+            block = dict(self.controllers[name] or {})
+            field = f"controllers.{name}"
+            controller_class(name, field, self.source)
+            if block.pop("type", name) != name:
+                raise ConfigError(
+                    f"a block under 'controllers:' is named by its controller type; "
+                    f"remove 'type' or set it to '{name}'",
+                    f"{field}.type",
+                    self.source,
+                )
+            return params_for({"type": name, **block}, field=field, file=self.source)
+        if self.controller.type == name:
+            return self.controller_params()
+        return params_for({"type": name}, field=f"controllers.{name}", file=self.source)
+
+    def with_controller(self, name: str) -> Config:
+        """A copy of this config that runs controller ``name`` (gains of :meth:`gains_for`)."""
+        gains = self.gains_for(name).model_dump(mode="json", by_alias=True)
+        cfg = self.model_copy(update={"controller": ControllerConfig(type=name, **gains)})
+        cfg.source = self.source
+        return cfg
 
     def resolve_path(self, value: str) -> Path:
         """A path of the config, relative to the config file's folder."""
@@ -204,6 +262,13 @@ class Config(_Section):
             "type": self.controller.type,
             **self.controller_params().model_dump(mode="json", by_alias=True),
         }
+        if self.controllers:
+            data["controllers"] = {
+                name: self.gains_for(name).model_dump(mode="json", by_alias=True)
+                for name in self.controllers
+            }
+        else:
+            data.pop("controllers", None)
         return data
 
 
@@ -405,6 +470,8 @@ def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
         raise ConfigError(reason, field, src) from None
     cfg.source = src
     cfg.controller_params()  # validate the gains now, not at run time
+    for name in cfg.controllers:
+        cfg.gains_for(name)
     return cfg
 
 

@@ -62,7 +62,7 @@ def make_controller(
 
 
 # Built-in controllers register themselves on import.
-from . import asmc  # noqa: E402, F401
+from . import asmc, dsmc, smc  # noqa: E402, F401
 
 __all__ = [
     "REGISTRY",

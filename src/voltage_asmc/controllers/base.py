@@ -57,8 +57,9 @@ class Controller(ABC):
     name: ClassVar[str]
     Params: ClassVar[type[ControllerParams]]
     logged: ClassVar[dict[str, str]] = {}
-    #: set True if :meth:`compute` needs the acceleration signal ``q_ddot``
-    needs_acceleration: ClassVar[bool] = False
+    #: True if :meth:`compute` needs the acceleration signal ``q_ddot``; a
+    #: controller may set it per instance (e.g. from its params)
+    needs_acceleration: bool = False
 
     def __init__(self, params: ControllerParams, ctx: ControllerContext, file=None):
         self.params = params
