@@ -1,0 +1,207 @@
+"""``voltage-asmc compare``: the paper's comparison (Section V) on configs/scara.yaml.
+
+The three controllers (proposed ASMC, conventional SMC of eq. (32), DSMC of
+eqs. (33)-(34)) are run once for this module through the command line; the
+claims of Section V are checked by the margins of issue 3 on what compare
+wrote, and the written files against each other.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import voltage_asmc as va
+from voltage_asmc.cli import main
+from voltage_asmc.compare import (
+    comparison_markdown,
+    comparison_rows,
+    parse_controllers,
+    run_comparison,
+)
+from voltage_asmc.errors import ConfigError
+from voltage_asmc.metrics import METRICS
+
+ROOT = Path(__file__).parents[1]
+SCARA = ROOT / "configs" / "scara.yaml"
+NAMES = ["asmc", "smc", "dsmc"]
+JOINTS = ["joint1", "joint2", "joint3"]
+
+
+def run_cli(args: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(args)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def scara_compare(tmp_path_factory) -> dict:
+    """One `voltage-asmc compare configs/scara.yaml` run (three 28 s simulations)."""
+    folder = tmp_path_factory.mktemp("compare") / "scara"
+    code, stdout, stderr = run_cli(["compare", str(SCARA), "--out", str(folder)])
+    assert code == 0, stderr
+    with open(folder / "comparison.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    table = {(r["controller"], r["joint"]): {k: float(r[k]) for k in METRICS} for r in rows}
+    return {"folder": folder, "stdout": stdout, "rows": rows, "table": table}
+
+
+def metric(data: dict, name: str, key: str) -> np.ndarray:
+    return np.array([data["table"][(name, j)][key] for j in JOINTS])
+
+
+# ----------------------------------------------------------------- the paper's claims
+
+
+def test_smc_chatters_at_least_100x_the_proposed_controller(scara_compare):
+    ratio = metric(scara_compare, "smc", "chattering") / metric(scara_compare, "asmc", "chattering")
+    assert np.all(ratio >= 100), ratio
+
+
+def test_dsmc_chatters_at_most_1_percent_of_smc(scara_compare):
+    ratio = metric(scara_compare, "dsmc", "chattering") / metric(scara_compare, "smc", "chattering")
+    assert np.all(ratio <= 0.01), ratio
+
+
+def test_dsmc_steady_error_at_least_3x_the_proposed_controller(scara_compare):
+    ratio = metric(scara_compare, "dsmc", "rms_error_steady") / metric(
+        scara_compare, "asmc", "rms_error_steady"
+    )
+    assert np.all(ratio >= 3), ratio
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_applied_voltage_within_40_volts(scara_compare, name):
+    with np.load(scara_compare["folder"] / name / "timeseries.npz") as z:
+        U = z["U"]
+    assert np.abs(U).max() <= 40.0
+    assert np.all(metric(scara_compare, name, "max_abs_voltage") <= 40.0)
+
+
+# ----------------------------------------------------------------- what compare writes
+
+
+def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
+    folder = scara_compare["folder"]
+    assert sorted(p.name for p in folder.iterdir()) == sorted(
+        [*NAMES, "comparison.csv", "comparison.md"]
+    )
+    for name in NAMES:
+        files = sorted(p.name for p in (folder / name).iterdir())
+        assert files == ["config.yaml", "metrics.json", "timeseries.csv", "timeseries.npz"]
+        result = va.load_result(folder / name)
+        assert result.controller == name
+        assert result.config["controller"]["type"] == name
+        assert result.metrics["joint_units"] == ["rad", "rad", "m"]
+
+
+def test_result_configs_hold_the_paper_gains(scara_compare):
+    folder = scara_compare["folder"]
+    smc = yaml.safe_load((folder / "smc" / "config.yaml").read_text())["controller"]
+    assert (smc["lambda"], smc["gamma"]) == (10.0, 10.0)  # Section V, eq. (32)
+    dsmc = yaml.safe_load((folder / "dsmc" / "config.yaml").read_text())["controller"]
+    assert [dsmc[k] for k in ("rho1", "rho2", "b1", "b2", "L")] == [30, 200, 60, 400, 10]
+    asmc = yaml.safe_load((folder / "asmc" / "config.yaml").read_text())["controller"]
+    assert (asmc["theta"], asmc["terms"]) == (750.0, 4)  # from configs/scara.yaml
+
+
+def test_csv_has_one_row_per_controller_and_joint_with_the_metrics(scara_compare):
+    rows = scara_compare["rows"]
+    assert list(rows[0]) == ["joint", "unit", "controller", *METRICS]
+    assert sorted((r["controller"], r["joint"]) for r in rows) == sorted(
+        (n, j) for n in NAMES for j in JOINTS
+    )
+    for name in NAMES:
+        saved = json.loads((scara_compare["folder"] / name / "metrics.json").read_text())
+        for i, joint in enumerate(JOINTS):
+            for key in METRICS:
+                assert scara_compare["table"][(name, joint)][key] == saved[key][i]
+
+
+def test_printed_table_equals_comparison_md(scara_compare):
+    md = (scara_compare["folder"] / "comparison.md").read_text()
+    assert scara_compare["stdout"] == md
+
+
+def test_markdown_rows_and_best_values(scara_compare):
+    md = (scara_compare["folder"] / "comparison.md").read_text()
+    head = md.splitlines()[2]
+    header = [c.strip() for c in head.strip("|").split("|")]
+    lines = [ln for ln in md.splitlines() if ln.startswith("| joint") and ln != head]
+    assert header == ["joint", "controller", *METRICS]
+    assert len(lines) == len(NAMES) * len(JOINTS)
+    col = header.index("rms_error_steady")
+    for line in lines:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        bold = cells[col].startswith("**")
+        # the proposed controller has the lowest steady error on every joint
+        assert bold == (cells[1] == "asmc"), line
+    chat = header.index("chattering")
+    for line in lines:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if cells[1] == "smc":
+            assert not cells[chat].startswith("**")
+
+
+# ----------------------------------------------------------------- gains and errors
+
+
+def test_gains_come_from_controllers_then_controller_then_paper():
+    cfg = va.load_config(SCARA, ["controllers.smc.gamma=5", "controller.lambda=7"])
+    assert cfg.gains_for("smc").gamma == 5.0
+    assert cfg.gains_for("smc").lambda_ == 10.0  # not taken from the asmc block
+    assert cfg.gains_for("asmc").lambda_ == 7.0  # controller: is asmc
+    assert cfg.gains_for("dsmc").L == 10.0  # paper value
+    cfg = va.load_config(SCARA, ["controller={type: smc, gamma: 3}"])
+    assert cfg.gains_for("smc").gamma == 3.0
+
+
+def test_short_compare_matches_simulate_and_uses_the_config_gains(tmp_path):
+    sets = ["simulation.duration=0.2", "controllers.smc.gamma=5"]
+    cfg = va.load_config(SCARA, sets)
+    results = run_comparison(cfg, ["asmc", "smc"])
+    assert list(results) == ["asmc", "smc"]
+    alone = va.simulate(va.load_config(SCARA, [*sets, "controller={type: smc, gamma: 5}"]))
+    np.testing.assert_array_equal(results["smc"]["U"], alone["U"])
+    assert results["smc"].config["controller"]["gamma"] == 5.0
+    rows = comparison_rows(results)
+    assert [(r["joint"], r["controller"]) for r in rows[:2]] == [
+        ("joint1", "asmc"),
+        ("joint1", "smc"),
+    ]
+    assert comparison_markdown(results).count("\n| joint") == 6
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--controllers", "asmc,smcc"], "unknown controller 'smcc'. Did you mean 'smc'?"),
+        (["--controllers", "smc,smc"], "listed twice"),
+        (["--set", "controllers.smc.gama=3"], "field 'controllers.smc.gama'"),
+        (["--set", "controllers.smc.gamma=[1,2]"], "field 'controllers.smc.gamma'"),
+        (["--set", "controllers.dsmc.acceleration=exact"], "'measured' or 'filtered'"),
+        (["--set", "controllers=[smc]"], "field 'controllers'"),
+    ],
+)
+def test_bad_input_exits_2_with_one_paragraph_and_writes_nothing(tmp_path, args, needle):
+    out = tmp_path / "cmp"
+    code, stdout, stderr = run_cli(["compare", str(SCARA), "--out", str(out), *args])
+    assert code == 2
+    assert needle in stderr, stderr
+    assert "Traceback" not in stderr
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_parse_controllers():
+    assert parse_controllers("asmc, dsmc") == ["asmc", "dsmc"]
+    assert parse_controllers(None) == NAMES
+    with pytest.raises(ConfigError):
+        parse_controllers(" , ")
