@@ -51,3 +51,18 @@ metrics:
 
 output:
   dir: ../results/scara
+
+controllers:                      # gains of `voltage-asmc compare` (one block per controller type;
+                                  # a missing block falls back to controller: above or the paper)
+  smc:                            # eq. (32): U = q_ddot_d + lambda e_dot + Gamma sign(s)
+    lambda: 10.0
+    gamma: 10.0                   # Gamma_smc >= |Y + d|
+  dsmc:                           # eqs. (33)-(34), erratum 4 (q_dddot_d), all integrals from zero
+    rho1: 30.0
+    rho2: 200.0
+    b1: 60.0
+    b2: 400.0
+    L: 10.0                       # L_dsmc
+    acceleration: measured        # e_ddot for sigma_2: measured | filtered
+    filter_time_constant: 0.002   # [s], used when acceleration: filtered
+    anti_windup: false            # the paper does not clamp U_DSMC

@@ -160,8 +160,10 @@ def test_gains_come_from_controllers_then_controller_then_paper():
     assert cfg.gains_for("smc").lambda_ == 10.0  # not taken from the asmc block
     assert cfg.gains_for("asmc").lambda_ == 7.0  # controller: is asmc
     assert cfg.gains_for("dsmc").L == 10.0  # paper value
-    cfg = va.load_config(SCARA, ["controller={type: smc, gamma: 3}"])
+    cfg = va.load_config(SCARA, ["controllers=null", "controller={type: smc, gamma: 3}"])
     assert cfg.gains_for("smc").gamma == 3.0
+    assert cfg.gains_for("dsmc") == va.load_config(SCARA).gains_for("dsmc")  # paper values
+    assert cfg.gains_for("asmc").theta == 750.0  # paper value, controller: is smc now
 
 
 def test_short_compare_matches_simulate_and_uses_the_config_gains(tmp_path):
