@@ -207,3 +207,12 @@ def test_parse_controllers():
     assert parse_controllers(None) == NAMES
     with pytest.raises(ConfigError):
         parse_controllers(" , ")
+
+
+def test_a_diverging_run_exits_3_naming_the_controller(tmp_path):
+    out = tmp_path / "cmp"
+    args = ["--controllers", "smc", "--set", "simulation.max_speed=0.01"]
+    code, _, stderr = run_cli(["compare", str(SCARA), "--out", str(out), *args])
+    assert code == 3
+    assert "controller 'smc'" in stderr and "diverged" in stderr, stderr
+    assert list(tmp_path.iterdir()) == []
