@@ -21,16 +21,15 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field
 
 from ..basis import BASES, make_basis
 from ..config import PerJointNonNegative, PerJointPositive
-from ..switching import Switching, make_switch
 from . import register
-from .base import Controller, ControllerParams, Reference
+from .base import Controller, Reference, SwitchingParams
 
 
-class ASMCParams(ControllerParams):
+class ASMCParams(SwitchingParams):
     """Gains of the proposed controller; paper values (Section V) as defaults."""
 
     lambda_: PerJointPositive = Field(10.0, alias="lambda")  # sliding-surface slope [1/s]
@@ -42,14 +41,6 @@ class ASMCParams(ControllerParams):
     # m: polynomial degree (zeta_0..zeta_m) or, for fourier, the number of harmonics
     terms: int = Field(4, ge=0, le=50)
     basis: Literal[tuple(BASES)] = "legendre"  # type: ignore[valid-type]
-    switching: Switching = "sign"  # sign() of eq. (18), or a boundary layer
-    phi: float = Field(0.0, ge=0)  # boundary-layer width [rad/s | m/s]
-
-    @model_validator(mode="after")
-    def _layer_width(self) -> ASMCParams:
-        if self.switching != "sign" and self.phi <= 0:
-            raise ValueError(f"switching '{self.switching}' needs phi > 0")
-        return self
 
 
 @register
@@ -74,7 +65,6 @@ class ASMC(Controller):
         self.vartheta = self.gain("vartheta")
         self.k = self.gain("k")
         self.basis = make_basis(params.basis, params.terms, params.omega0)
-        self.switch = make_switch(params.switching, params.phi)
         n, size = self.n, self.basis.size
         self.P_hat = np.zeros((size, n))
         self.eps_hat = np.zeros(n)

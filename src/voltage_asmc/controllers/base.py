@@ -20,15 +20,33 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..config import per_joint
+from ..switching import Switching, make_switch
 
 
 class ControllerParams(BaseModel):
     """Base of every controller's gain model (unknown keys are errors)."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class SwitchingParams(ControllerParams):
+    """Gains of a sliding-mode controller: its sign() may get a boundary layer.
+
+    ``switching: sign`` (default, the paper's law) | ``sat`` | ``tanh`` with
+    width ``phi`` in the units of the controller's sliding variable.
+    """
+
+    switching: Switching = "sign"
+    phi: float = Field(0.0, ge=0)
+
+    @model_validator(mode="after")
+    def _layer_width(self):
+        if self.switching != "sign" and self.phi <= 0:
+            raise ValueError(f"switching '{self.switching}' needs phi > 0")
+        return self
 
 
 @dataclass(frozen=True)
@@ -67,6 +85,8 @@ class Controller(ABC):
         self.n = ctx.n
         self.Ts = ctx.control_period
         self._file = file
+        #: sign() of the law, or its boundary-layer replacement (SwitchingParams)
+        self.switch = make_switch(getattr(params, "switching", "sign"), getattr(params, "phi", 0.0))
 
     def gain(self, name: str) -> np.ndarray:
         """A per-joint gain as an array (n,), length-checked (field ``controller.<name>``)."""

@@ -42,10 +42,10 @@ from pydantic import Field
 
 from ..config import PerJointNonNegative, PerJointPositive
 from . import register
-from .base import Controller, ControllerParams, Reference
+from .base import Controller, Reference, SwitchingParams
 
 
-class DSMCParams(ControllerParams):
+class DSMCParams(SwitchingParams):
     """Gains of eqs. (33)-(34); paper values (Section V) as defaults."""
 
     rho1: PerJointPositive = 30.0  # varrho_1, sigma_1 slope on e [1/s]
@@ -133,7 +133,7 @@ class DSMC(Controller):
             + self.delta2 * e_dot
             + self.delta3 * e
             + self.delta4 * self.int_e
-            + self.L * np.sign(sigma2)
+            + self.L * self.switch(sigma2)
         )  # eq. (33), erratum 4
         U = self.U.copy()
 

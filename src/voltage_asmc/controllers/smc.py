@@ -18,10 +18,10 @@ from pydantic import Field
 
 from ..config import PerJointNonNegative, PerJointPositive
 from . import register
-from .base import Controller, ControllerParams, Reference
+from .base import Controller, Reference, SwitchingParams
 
 
-class SMCParams(ControllerParams):
+class SMCParams(SwitchingParams):
     """Gains of eq. (32); paper values (Section V) as defaults."""
 
     lambda_: PerJointPositive = Field(10.0, alias="lambda")  # sliding-surface slope [1/s]
@@ -50,7 +50,7 @@ class SMC(Controller):
         e_dot = ref.q_dot - q_dot
         s = e_dot + self.lam * e  # eq. (9)
         self._log["s"][:] = s
-        return ref.q_ddot + self.lam * e_dot + self.gamma * np.sign(s)  # eq. (32)
+        return ref.q_ddot + self.lam * e_dot + self.gamma * self.switch(s)  # eq. (32)
 
     def log_values(self) -> dict[str, np.ndarray]:
         return self._log
