@@ -1,6 +1,6 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``validate``, ``robots``. Bad input prints one
+Commands: ``simulate``, ``animate``, ``validate``, ``robots``. Bad input prints one
 paragraph naming the file and field and exits with code 2; a diverging
 simulation exits with code 3; nothing is written in either case.
 """
@@ -67,23 +67,73 @@ def simulate(
         Path | None, typer.Option("--out", help="Result folder (default: output.dir of the config)")
     ] = None,
     overrides: SetOption = None,
+    fmt: Annotated[
+        str, typer.Option("--format", help="Figure file format: png, svg or pdf.")
+    ] = "png",
+    no_plots: Annotated[
+        bool, typer.Option("--no-plots", help="Do not write DIR/figures/.")
+    ] = False,
+    no_html: Annotated[
+        bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
+    ] = False,
+    fps: Annotated[
+        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+    ] = 30.0,
 ) -> None:
-    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv}, metrics.json."""
+    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
+    metrics.json, figures/ and animation.html."""
+    from .atomic import atomic_dir
     from .config import load_config
+    from .figures import check_format
     from .progress import DelayedProgress
     from .simulator import build
     from .simulator import simulate as run
 
+    check_format(fmt)
     cfg = load_config(config, overrides)
     setup = build(cfg)
     target = out_dir if out_dir is not None else cfg.resolve_path(cfg.output.dir)
     with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
         result = run(setup, progress=bar)
     result.metrics["joint_units"] = result.units["q"]
-    folder = result.save(target)
+    # Everything is written inside one temporary folder, moved into place at the end.
+    with atomic_dir(target) as tmp:
+        result.write(tmp)
+        if not no_plots:
+            from .figures import write_figures
+
+            write_figures(result, tmp / "figures", fmt)
+        if not no_html:
+            from .animation import write_animation
+
+            write_animation(result, tmp / "animation.html", setup.robot, fps)
+    folder = Path(target).resolve()
     m = result.metrics
     print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))
     out.print(f"results written to {folder}")
+
+
+@app.command()
+def animate(
+    result_dir: Annotated[Path, typer.Argument(help="A result folder written by simulate")],
+    out_file: Annotated[
+        Path | None, typer.Option("--out", help="HTML file (default: RESULT_DIR/animation.html)")
+    ] = None,
+    fps: Annotated[
+        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+    ] = 30.0,
+) -> None:
+    """Make the HTML animation again from saved results, without simulating."""
+    from .animation import write_animation
+    from .config import load_config
+    from .result import load_result
+    from .robot import Robot
+
+    result = load_result(result_dir)
+    robot = Robot.from_config(load_config(result_dir / "config.yaml"))
+    target = out_file if out_file is not None else result_dir / "animation.html"
+    path = write_animation(result, target, robot, fps)
+    out.print(f"animation written to {path}")
 
 
 @app.command()
