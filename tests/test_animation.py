@@ -84,8 +84,10 @@ def runs():
 def pages(runs, tmp_path_factory):
     folder = tmp_path_factory.mktemp("animations")
     before = set(_children())
-    paths = {name: write_animation(r, folder / f"{name}.html", robot, FPS) for name, (r, robot) in
-             runs.items()}
+    paths = {
+        name: write_animation(r, folder / f"{name}.html", robot, FPS)
+        for name, (r, robot) in runs.items()
+    }
     # Exporting starts no meshcat server (or any other process).
     assert set(_children()) == before
     return paths
@@ -155,16 +157,20 @@ def test_locked_joints_are_drawn_at_their_locked_values():
     )
     q_arm = np.array([0.3, -0.5, 0.2, -2.0, 0.1, 1.4, 0.6])
     q_full = pin.neutral(robot.full_model)
-    for name, value in [*zip(robot.names, q_arm, strict=True), ("panda_finger_joint1", 0.02),
-                        ("panda_finger_joint2", 0.02)]:
+    for name, value in [
+        *zip(robot.names, q_arm, strict=True),
+        ("panda_finger_joint1", 0.02),
+        ("panda_finger_joint2", 0.02),
+    ]:
         q_full[robot.full_model.joints[robot.full_model.getJointId(name)].idx_q] = value
     placements = {}
     for model, geom, q in [(robot.model, reduced, q_arm), (robot.full_model, full_geom, q_full)]:
         data, gdata = model.createData(), pin.GeometryData(geom)
         pin.forwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, geom, gdata)
-        placements[id(geom)] = {g.name: gdata.oMg[i].homogeneous for i, g in
-                                enumerate(geom.geometryObjects)}
+        placements[id(geom)] = {
+            g.name: gdata.oMg[i].homogeneous for i, g in enumerate(geom.geometryObjects)
+        }
     fingers = [n for n in placements[id(full_geom)] if "finger" in n]
     assert len(fingers) == 2
     for name in placements[id(full_geom)]:

@@ -243,10 +243,12 @@ def _ee_positions(robot: Robot, data, fid: int, qs: np.ndarray) -> np.ndarray:
 
 def build_scene(result: Result, robot: Robot, fps: float = 30.0, play: bool = True):
     """Send the whole animated scene to an :class:`HtmlWindow`; return (window, camera JS)."""
-    import meshcat
-    import meshcat.geometry as mg
-    from meshcat.animation import Animation
-    from pinocchio.visualize import MeshcatVisualizer
+    with warnings.catch_warnings():  # meshcat imports its (unused) server: pyzmq deprecations
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import meshcat
+        import meshcat.geometry as mg
+        from meshcat.animation import Animation
+        from pinocchio.visualize import MeshcatVisualizer
 
     if robot.names != list(result.joint_names):
         raise ConfigError(

@@ -66,8 +66,6 @@ STYLE = {
     "axes.prop_cycle": cycler(color=COLORS) + cycler(linestyle=DASHES),
     "figure.dpi": 100,
     "savefig.dpi": 300,
-    "savefig.bbox": "tight",
-    "savefig.pad_inches": 0.02,
     "pdf.fonttype": 42,  # embed TrueType: editable text in PDF
     "svg.fonttype": "none",
     "axes.formatter.limits": (-3, 4),
@@ -152,7 +150,11 @@ def _figure_legend(fig: Figure, ax, ncols: int, title: str) -> None:
     headed by the figure's title."""
     handles, labels = ax.get_legend_handles_labels()
     fig.legend(
-        handles, labels, loc="outside upper center", ncols=ncols, title=title,
+        handles,
+        labels,
+        loc="outside upper center",
+        ncols=ncols,
+        title=title,
         title_fontsize=8,
     )
 
@@ -227,8 +229,15 @@ def voltage_figure(result: Result) -> Figure:
         u_max = _u_max(result)
         for i, ax in enumerate(axes[:, 0]):
             _plot(ax, result.t, result["U"][:, i], label="$U$ applied", color=COLORS[0], lw=1.3)
-            _plot(ax, result.t, result["U_cmd"][:, i], label=r"$U_{cmd}$ commanded",
-                  color=COLORS[1], ls="--", lw=0.8)
+            _plot(
+                ax,
+                result.t,
+                result["U_cmd"][:, i],
+                label=r"$U_{cmd}$ commanded",
+                color=COLORS[1],
+                ls="--",
+                lw=0.8,
+            )
             _band(ax, None if u_max is None else float(u_max[i]), label=True)
             ax.set_ylabel("$U$ [V]")
             _joint_tag(ax, result.joint_names[i])
@@ -275,7 +284,7 @@ def states_figure(result: Result, names: list[str], title: str) -> Figure:
             units = result.units.get(name, ["-"] * result.n)
             for i, joint in enumerate(result.joint_names):
                 _plot(ax, result.t, result[name][:, i], label=joint, **_look(i))
-            unit = units[0] if len(set(units)) == 1 else "/".join(dict.fromkeys(units))
+            unit = ", ".join(dict.fromkeys(units))  # e.g. "rad/s, m/s" for mixed joints
             ax.set_ylabel(f"{_symbol(name)} [{unit}]")
             ax.legend(loc="best", ncols=min(3, result.n))
         _title(fig, title)
@@ -307,11 +316,7 @@ def controller_states(result: Result) -> list[str]:
             logged = set(REGISTRY[result.controller].logged)
     except ImportError:  # pragma: no cover
         pass
-    return [
-        k
-        for k in result.signals
-        if k not in PLANT_SIGNALS and (logged is None or k in logged)
-    ]
+    return [k for k in result.signals if k not in PLANT_SIGNALS and (logged is None or k in logged)]
 
 
 def result_figures(result: Result) -> dict[str, Figure]:
@@ -331,7 +336,9 @@ def result_figures(result: Result) -> dict[str, Figure]:
         states = [k for k in states if k not in ("P_hat", *est)]
     per_joint = [k for k in states if result[k].ndim == 2]
     if per_joint:
-        figs["states"] = states_figure(result, per_joint, f"Controller states ({result.controller})")
+        figs["states"] = states_figure(
+            result, per_joint, f"Controller states ({result.controller})"
+        )
     for k in states:
         if result[k].ndim > 2:
             figs[f"state_{k}"] = state_matrix_figure(result, k)
@@ -386,12 +393,15 @@ def compare_voltages_figure(results: Mapping[str, Result]) -> Figure:
 
 
 def disturbance_window(result: Result, pad: float | None = None) -> tuple[float, float] | None:
-    """[t0, t1] [s] around the samples where d != 0 (None if d is zero throughout)."""
+    """[t0, t1] [s]: the span where d != 0 widened by ``pad`` before and 2 ``pad``
+    after (default pad: half the span), clipped to the run; None if d = 0 throughout."""
     on = np.flatnonzero(np.any(result["d"] != 0, axis=1))
     if len(on) == 0:
         return None
-    a, b = float(result.t[on[0]]), float(result.t[on[-1]])
-    width = max(b - a, float(result.t[1] - result.t[0]) if len(result.t) > 1 else 1.0)
+    # from the first sample with d != 0 to the first sample after the last one
+    a = float(result.t[on[0]])
+    b = float(result.t[min(on[-1] + 1, len(result.t) - 1)])
+    width = max(b - a, 1e-3)
     pad = 0.5 * width if pad is None else pad
     return max(float(result.t[0]), a - pad), min(float(result.t[-1]), b + 2 * pad)
 
@@ -419,7 +429,9 @@ def compare_disturbance_figure(results: Mapping[str, Result]) -> Figure | None:
             for ax in axes[i]:
                 _joint_tag(ax, first.joint_names[i])
                 ax.set_xlim(t0, t1)
-        _figure_legend(fig, axes[0, 0], min(6, len(results)), f"Disturbance window, {t0:.3g} s to {t1:.3g} s")
+        _figure_legend(
+            fig, axes[0, 0], min(6, len(results)), f"Disturbance window, {t0:.3g} s to {t1:.3g} s"
+        )
         return _finish(fig, axes)
 
 
@@ -447,7 +459,9 @@ def check_format(fmt: str) -> str:
     return fmt
 
 
-def save_figures(figs: Mapping[str, Figure], folder: str | Path, fmt: str = "png") -> dict[str, Path]:
+def save_figures(
+    figs: Mapping[str, Figure], folder: str | Path, fmt: str = "png"
+) -> dict[str, Path]:
     """Write each figure as ``folder/<name>.<fmt>`` (folder created); name -> path."""
     check_format(fmt)
     folder = Path(folder)
