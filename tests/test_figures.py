@@ -89,7 +89,7 @@ def test_asmc_run_has_the_papers_figures(scara):
     # Figs. 5, 8, 10: one axis per joint, U, U_cmd and the +-U_max band.
     volt = figs["voltages"]
     assert len(volt.axes) == 3
-    for ax, joint in zip(volt.axes, joints, strict=True):
+    for ax in volt.axes:
         assert _labelled(ax) == ["$U$ applied", "$U_{cmd}$ commanded", r"$\pm U_{max}$"]
         assert ax.get_ylabel() == "$U$ [V]"
         band = [ln.get_ydata()[0] for ln in ax.get_lines()[2:]]
