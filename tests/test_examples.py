@@ -1,0 +1,46 @@
+"""Every script under examples/ runs in its quick mode and writes what it says."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = {
+    "paper_figures.py": [
+        "asmc/figures/errors.png",
+        "asmc/figures/legendre.png",
+        "figures/compare_errors.png",
+    ],
+    "ur5_and_panda.py": [
+        "ur5/figures/voltages.png",
+        "panda/figures/errors.png",
+        "panda/metrics.json",
+    ],
+    "custom_controller.py": ["pd/metrics.json", "figures/compare_disturbance.png"],
+}
+
+
+def test_every_example_is_tested():
+    assert sorted(p.name for p in (ROOT / "examples").glob("*.py")) == sorted(EXAMPLES)
+
+
+@pytest.mark.parametrize("script", list(EXAMPLES))
+def test_example_runs_quick(script, tmp_path):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / script), "--quick", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    for rel in EXAMPLES[script]:
+        assert (tmp_path / rel).stat().st_size > 0, rel
+    assert "Traceback" not in done.stderr
