@@ -90,16 +90,16 @@ def decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
     """(t, y) with at most ``max_points`` samples: per bucket the min and the max
     of y in time order (an envelope-preserving decimation for plotting only)."""
     t, y = np.asarray(t), np.asarray(y)
-    if len(t) <= max_points:
+    n = len(t)
+    if n <= max_points:
         return t, y
-    buckets = max_points // 2
-    edges = np.linspace(0, len(t), buckets + 1).astype(int)
-    idx = []
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        seg = y[a:b]
-        i, j = a + int(np.argmin(seg)), a + int(np.argmax(seg))
-        idx.extend(sorted({i, j}))
-    idx = np.asarray(idx)
+    size = -(-n // ((max_points - 2) // 2))  # samples per bucket (ceil), first+last kept
+    buckets = -(-n // size)
+    padded = np.concatenate([y, np.full(buckets * size - n, y[-1])]).reshape(buckets, size)
+    base = np.arange(buckets) * size
+    lo = base + np.argmin(padded, axis=1)
+    hi = base + np.argmax(padded, axis=1)
+    idx = np.unique(np.minimum(np.concatenate([lo, hi, [0, n - 1]]), n - 1))
     return t[idx], y[idx]
 
 
