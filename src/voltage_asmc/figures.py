@@ -221,6 +221,15 @@ def _band(ax, u_max: float | None, label: bool) -> None:
     ax.axhline(-u_max, color="0.35", lw=0.7, ls=":")
 
 
+def _voltage_limits(ax, u_max: float) -> None:
+    """Show the band with room for the legend tag; follow commanded voltages
+    beyond it up to 3 U_max (further spikes are clipped, the applied U never is)."""
+    lo, hi = ax.dataLim.y0, ax.dataLim.y1
+    top = min(max(1.45 * u_max, 1.05 * hi + 0.25 * u_max), 3 * u_max)
+    bottom = max(min(-1.2 * u_max, 1.05 * lo), -3 * u_max)
+    ax.set_ylim(bottom, top)
+
+
 def voltage_figure(result: Result) -> Figure:
     """Applied U (saturated) and commanded U_cmd [V] with the +-U_max band,
     one axis per joint (paper Figs. 5, 8, 10)."""
@@ -242,7 +251,7 @@ def voltage_figure(result: Result) -> Figure:
             ax.set_ylabel("$U$ [V]")
             _joint_tag(ax, result.joint_names[i])
             if u_max is not None:
-                ax.set_ylim(-1.2 * u_max[i], 1.45 * u_max[i])
+                _voltage_limits(ax, u_max[i])
         _figure_legend(fig, axes[0, 0], 3, f"Control voltages ({result.controller})")
         return _finish(fig, axes)
 
@@ -387,7 +396,7 @@ def compare_voltages_figure(results: Mapping[str, Result]) -> Figure:
             ax.set_ylabel("$U$ [V]")
             _joint_tag(ax, first.joint_names[i])
             if u_max is not None:
-                ax.set_ylim(-1.2 * u_max[i], 1.45 * u_max[i])
+                _voltage_limits(ax, u_max[i])
         _figure_legend(fig, axes[0, 0], min(4, len(results) + 1), "Applied voltages")
         return _finish(fig, axes)
 
