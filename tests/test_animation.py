@@ -331,3 +331,20 @@ def test_check_fails_on_a_page_without_the_robot(browser, pages, tmp_path):
     )
     with pytest.raises(AssertionError, match="no robot mesh|hiding the robot"):
         check_page(browser, empty.as_uri())
+
+
+def test_interrupted_export_leaves_nothing(tmp_path, monkeypatch):
+    """Ctrl-C while the page is being built: simulate writes no result folder
+    (all files go to a temporary folder first) and no process is left."""
+    import voltage_asmc.animation as animation
+    from voltage_asmc.cli import main
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(animation, "build_scene", interrupted)
+    before = set(_children())
+    args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.1"]
+    assert main([*args, "--out", str(tmp_path / "run"), "--no-plots"]) == 130
+    assert list(tmp_path.iterdir()) == []
+    assert set(_children()) == before
