@@ -305,26 +305,24 @@ def state_matrix_figure(result: Result, name: str) -> Figure:
     with style():
         X = result[name].reshape(len(result.t), -1, result.n)
         fig, axes = _new_figure(result.n)
-        unit = result.units.get(name, ["-"])[0]
+        units = result.units.get(name, ["-"] * result.n)
         for i, ax in enumerate(axes[:, 0]):
             for k in range(X.shape[1]):
                 _plot(ax, result.t, X[:, k, i], label=f"{name}[{k}]", **_look(k))
-            ax.set_ylabel(f"{_symbol(name)} [{unit}]")
+            ax.set_ylabel(f"{_symbol(name)} [{units[i]}]")
             _joint_tag(ax, result.joint_names[i])
         _figure_legend(fig, axes[0, 0], min(4, X.shape[1]), f"{result.controller}: {name}")
         return _finish(fig, axes)
 
 
 def controller_states(result: Result) -> list[str]:
-    """The internal states a controller logged (signals that are not plant/reference ones)."""
-    logged = None
-    try:
-        from .controllers import REGISTRY
+    """The internal states a controller logged: the signals its class declares in
+    ``logged`` (or, for a controller not registered in this process, every
+    signal that is not a plant or reference one)."""
+    from .controllers import REGISTRY
 
-        if result.controller in REGISTRY:
-            logged = set(REGISTRY[result.controller].logged)
-    except ImportError:  # pragma: no cover
-        pass
+    cls = REGISTRY.get(result.controller)
+    logged = None if cls is None else set(cls.logged)
     return [k for k in result.signals if k not in PLANT_SIGNALS and (logged is None or k in logged)]
 
 
