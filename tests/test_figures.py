@@ -266,10 +266,10 @@ def test_simulate_command_writes_figures_and_animation(tmp_path):
     from voltage_asmc.cli import main
 
     args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.5"]
-    assert main([*args, "--out", str(tmp_path / "a"), "--fps", "4", "--format", "pdf"]) == 0
+    assert main([*args, "--out", str(tmp_path / "a"), "--fps", "4", "--format", "svg"]) == 0
     figs = sorted(p.name for p in (tmp_path / "a" / "figures").iterdir())
     assert figs == sorted(
-        f"{n}.pdf"
+        f"{n}.svg"
         for n in [
             "reference",
             "disturbance",
