@@ -92,11 +92,22 @@ def test_applied_voltage_within_40_volts(scara_compare, name):
 def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
     folder = scara_compare["folder"]
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        [*NAMES, "comparison.csv", "comparison.md"]
+        [*NAMES, "comparison.csv", "comparison.md", "figures"]
     )
+    overlays = sorted(p.name for p in (folder / "figures").iterdir())
+    assert overlays == ["compare_disturbance.png", "compare_errors.png", "compare_voltages.png"]
     for name in NAMES:
         files = sorted(p.name for p in (folder / name).iterdir())
-        assert files == ["config.yaml", "metrics.json", "timeseries.csv", "timeseries.npz"]
+        assert files == [
+            "config.yaml",
+            "figures",
+            "metrics.json",
+            "timeseries.csv",
+            "timeseries.npz",
+        ]
+        figures = {p.name for p in (folder / name / "figures").iterdir()}
+        assert {"errors.png", "voltages.png", "reference.png", "disturbance.png"} <= figures
+        assert all((folder / name / "figures" / f).stat().st_size > 1000 for f in figures)
         result = va.load_result(folder / name)
         assert result.controller == name
         assert result.config["controller"]["type"] == name

@@ -1,6 +1,6 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``compare``, ``validate``, ``robots``. Bad input prints one
+Commands: ``simulate``, ``compare``, ``animate``, ``validate``, ``robots``. Bad input prints one
 paragraph naming the file and field and exits with code 2; a diverging
 simulation exits with code 3; nothing is written in either case.
 """
@@ -57,8 +57,11 @@ def metrics_table(metrics: dict, title: str | None = None) -> Table:
 
 def print_wide(table: Table) -> None:
     """Print a table without squeezing it into an 80-column non-terminal console."""
-    width = out.measure(table).maximum if hasattr(out, "measure") else None
-    out.print(table, width=max(out.width, width or 0))
+    if out.is_terminal:
+        out.print(table)
+        return
+    width = out.measure(table, options=out.options.update_width(10_000)).maximum
+    Console(width=max(out.width, width)).print(table)
 
 
 @app.command()
@@ -68,20 +71,47 @@ def simulate(
         Path | None, typer.Option("--out", help="Result folder (default: output.dir of the config)")
     ] = None,
     overrides: SetOption = None,
+    fmt: Annotated[
+        str, typer.Option("--format", help="Figure file format: png, svg or pdf.")
+    ] = "png",
+    no_plots: Annotated[
+        bool, typer.Option("--no-plots", help="Do not write DIR/figures/.")
+    ] = False,
+    no_html: Annotated[
+        bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
+    ] = False,
+    fps: Annotated[
+        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+    ] = 30.0,
 ) -> None:
-    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv}, metrics.json."""
+    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
+    metrics.json, figures/ and animation.html."""
+    from .atomic import atomic_dir
     from .config import load_config
+    from .figures import check_format
     from .progress import DelayedProgress
     from .simulator import build
     from .simulator import simulate as run
 
+    check_format(fmt)
     cfg = load_config(config, overrides)
     setup = build(cfg)
     target = out_dir if out_dir is not None else cfg.resolve_path(cfg.output.dir)
     with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
         result = run(setup, progress=bar)
     result.metrics["joint_units"] = result.units["q"]
-    folder = result.save(target)
+    # Everything is written inside one temporary folder, moved into place at the end.
+    with atomic_dir(target) as tmp:
+        result.write(tmp)
+        if not no_plots:
+            from .figures import write_figures
+
+            write_figures(result, tmp / "figures", fmt)
+        if not no_html:
+            from .animation import write_animation
+
+            write_animation(result, tmp / "animation.html", setup.robot, fps)
+    folder = Path(target).resolve()
     m = result.metrics
     print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))
     out.print(f"results written to {folder}")
@@ -103,13 +133,19 @@ def compare(
         typer.Option("--out", help="Output folder (default: <output.dir>-compare)"),
     ] = None,
     overrides: SetOption = None,
+    fmt: Annotated[
+        str, typer.Option("--format", help="Figure file format: png, svg or pdf.")
+    ] = "png",
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
     from .compare import default_out_dir, parse_controllers, run_comparison, write_comparison
     from .config import load_config
+    from .figures import check_format
     from .progress import DelayedProgress
 
+    check_format(fmt)
     names = parse_controllers(controllers)
     cfg = load_config(config, overrides)
     target = out_dir if out_dir is not None else default_out_dir(cfg)
@@ -128,10 +164,33 @@ def compare(
         for bar in bars.values():
             bar.close()
     title = f"{', '.join(names)} on {config}"
-    folder = write_comparison(results, target, title=title)
+    folder = write_comparison(results, target, title=title, fmt=None if no_plots else fmt)
     # stdout is exactly comparison.md (so `compare ... > table.md` is the same file)
     typer.echo((folder / "comparison.md").read_text(), nl=False)
     err.print(f"results written to {folder}", highlight=False)
+
+
+@app.command()
+def animate(
+    result_dir: Annotated[Path, typer.Argument(help="A result folder written by simulate")],
+    out_file: Annotated[
+        Path | None, typer.Option("--out", help="HTML file (default: RESULT_DIR/animation.html)")
+    ] = None,
+    fps: Annotated[
+        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+    ] = 30.0,
+) -> None:
+    """Make the HTML animation again from saved results, without simulating."""
+    from .animation import write_animation
+    from .config import load_config
+    from .result import load_result
+    from .robot import Robot
+
+    result = load_result(result_dir)
+    robot = Robot.from_config(load_config(result_dir / "config.yaml"))
+    target = out_file if out_file is not None else result_dir / "animation.html"
+    path = write_animation(result, target, robot, fps)
+    out.print(f"animation written to {path}")
 
 
 @app.command()
@@ -205,15 +264,14 @@ def _root(
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app, turning known errors into one paragraph and an exit code."""
     try:
-        app(args=argv, standalone_mode=False)
+        code = app(args=argv, standalone_mode=False)
     except VoltageAsmcError as exc:
         err.print(
-            f"[bold red]error:[/bold red] {exc}", markup=True, highlight=False, soft_wrap=True
+            f"[bold red]error:[/bold red] {escape(str(exc))}", highlight=False, soft_wrap=True
         )
         return exc.exit_code
     except KeyboardInterrupt:
-        err.print("interrupted; nothing was written")
-        return 130
+        code = 130
     except typer.Exit as exc:
         return exc.exit_code
     except Exception as exc:  # click usage errors
@@ -223,9 +281,12 @@ def main(argv: list[str] | None = None) -> int:
             exc.show()
             return exc.exit_code
         if isinstance(exc, click.exceptions.Abort):
-            return 1
-        raise
-    return 0
+            code = 130
+        else:
+            raise
+    if code == 130:  # typer turns Ctrl-C into Exit(130) and returns it here
+        err.print("interrupted; nothing was written")
+    return code if isinstance(code, int) else 0
 
 
 if __name__ == "__main__":

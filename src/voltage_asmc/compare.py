@@ -29,6 +29,7 @@ from .atomic import atomic_dir
 from .config import Config
 from .controllers import available, controller_class
 from .errors import ConfigError, SimulationError
+from .figures import compare_figures, write_figures
 from .metrics import METRICS
 from .result import Result
 
@@ -223,9 +224,14 @@ def comparison_markdown(results: Mapping[str, Result], title: str | None = None)
 
 
 def write_comparison(
-    results: Mapping[str, Result], folder: str | Path, title: str | None = None
+    results: Mapping[str, Result],
+    folder: str | Path,
+    title: str | None = None,
+    fmt: str | None = "png",
 ) -> Path:
-    """Write every result folder, comparison.csv and comparison.md into ``folder``.
+    """Write every result folder, comparison.csv and comparison.md into ``folder``;
+    with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's figures in
+    ``<name>/figures/`` and the overlays of all runs in ``figures/``.
 
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
@@ -233,7 +239,12 @@ def write_comparison(
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder) as tmp:
         for name, result in results.items():
-            result.save(tmp / name)
+            (tmp / name).mkdir()
+            result.write(tmp / name)
+            if fmt is not None:
+                write_figures(result, tmp / name / "figures", fmt)
+        if fmt is not None:
+            compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
         (tmp / "comparison.md").write_text(markdown)
     return Path(folder).resolve()

@@ -21,7 +21,8 @@ class DelayedProgress:
 
     def __call__(self, done: int, total: int) -> None:
         if self._bar is None:
-            if time.perf_counter() - self._start < self.delay:
+            # no bar in logs and pipes (it would print blank lines), nor on short runs
+            if not self.console.is_terminal or time.perf_counter() - self._start < self.delay:
                 return
             self._bar = Progress(
                 TextColumn("{task.description}"),
