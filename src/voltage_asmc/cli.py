@@ -1,6 +1,6 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``validate``, ``robots``. Bad input prints one
+Commands: ``simulate``, ``validate``, ``sweep``, ``robots``. Bad input prints one
 paragraph naming the file and field and exits with code 2; a diverging
 simulation exits with code 3; nothing is written in either case.
 """
@@ -121,6 +121,80 @@ def validate(
     out.print("resolved config:")
     out.print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), markup=False, highlight=False)
     out.print(f"[green]{config}: OK[/green]")
+
+
+@app.command()
+def sweep(
+    sweep_file: Annotated[
+        Path, typer.Argument(help="Sweep YAML, e.g. configs/sweep-disturbance.yaml")
+    ],
+    jobs: Annotated[
+        int | None,
+        typer.Option("--jobs", min=1, help="Local worker processes (default: all cores)."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Run on a Dask distributed cluster (tcp://host:8786)."),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Skip the runs already in DIR/sweep.csv.")
+    ] = False,
+    out_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            help="Output folder (default: out: of the sweep file, else results/<sweep name>)",
+        ),
+    ] = None,
+    keep_timeseries: Annotated[
+        bool, typer.Option("--keep-timeseries", help="Also save every run to DIR/runs/<id>/.")
+    ] = False,
+    metric: Annotated[
+        str, typer.Option("--metric", help="Metric of the summary.")
+    ] = "rms_error_steady",
+) -> None:
+    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
+    from .progress import DelayedProgress
+    from .sweep import load_sweep, run_sweep
+
+    sw = load_sweep(sweep_file)
+    where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
+    bar = DelayedProgress(f"{len(sw.runs)} runs on {where}", err)
+    try:
+        with bar:
+            done = run_sweep(
+                sw,
+                out_dir,
+                jobs=jobs,
+                scheduler=scheduler,
+                resume=resume,
+                keep_timeseries=keep_timeseries,
+                metric=metric,
+                progress=bar,
+            )
+    except KeyboardInterrupt:
+        err.print("interrupted: the finished runs are in sweep.csv; continue with --resume")
+        raise typer.Exit(130) from None
+    table = Table(title=f"{done.metric}: median / worst of the ok runs per group")
+    keys = list(done.summary[0].values) if done.summary else []
+    for col in ("controller", *keys, "runs", "failed", *done.joints):
+        table.add_column(col, justify="left" if col == "controller" else "right")
+    for g in done.summary:
+        spread = [
+            f"{m:.3g} / {w:.3g}" if g.runs > g.failed else "-"
+            for m, w in zip(g.median, g.worst, strict=True)
+        ]
+        table.add_row(g.controller, *g.values.values(), str(g.runs), str(g.failed), *spread)
+    from rich.measure import Measurement
+
+    # a pipe or file gets the whole table, a terminal gets its own width
+    needed = Measurement.get(out, out.options.update_width(10_000), table).maximum
+    (out if out.is_terminal else Console(width=max(out.width, needed))).print(table)
+    out.print(
+        f"{done.total} runs ({done.skipped} already recorded): {done.ok} ok, {done.failed} "
+        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",
+        soft_wrap=True,
+    )
 
 
 @app.command()

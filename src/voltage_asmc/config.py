@@ -2,7 +2,8 @@
 
 A config is a YAML file with the sections ``robot``, ``motors``,
 ``controller``, ``trajectory``, ``disturbance``, ``initial``, ``simulation``,
-``metrics`` and ``output``. Every per-joint value accepts a scalar (the same
+``metrics``, ``output`` and ``plant`` (how the simulated plant differs from the
+robot description). Every per-joint value accepts a scalar (the same
 for every joint) or a list of length n; lengths are checked when the robot is
 known (:func:`per_joint`). Unknown keys are errors with a did-you-mean.
 Controller gains are validated by the controller's own parameter model
@@ -167,6 +168,24 @@ class OutputConfig(_Section):
     dir: str = "results"  # relative to the config file
 
 
+class PlantConfig(_Section):
+    """``plant:``: how the simulated plant differs from the robot description.
+
+    Applied to the plant's copy of the Pinocchio model only
+    (:mod:`voltage_asmc.perturbation`); the controllers are model-free and do
+    not change. Per-link values are one per actuated joint, for the body that
+    joint moves (in the reduced model, with the locked bodies merged into it).
+    The defaults leave the plant exactly as described by the URDF. New plant
+    variations (payload, friction, ...) are new fields here.
+    """
+
+    # scales the link's whole inertia (mass and rotational inertia about its
+    # COM, COM kept), as a denser material would [-]
+    mass_scale: PerJointPositive = 1.0
+    # scales only the rotational inertia about the COM (mass distribution) [-]
+    inertia_scale: PerJointPositive = 1.0
+
+
 class Config(_Section):
     """A whole run. ``source`` is the file it came from (``None`` if built in Python)."""
 
@@ -179,6 +198,7 @@ class Config(_Section):
     simulation: SimulationConfig = Field(default_factory=SimulationConfig)
     metrics: MetricsConfig = Field(default_factory=MetricsConfig)
     output: OutputConfig = Field(default_factory=OutputConfig)
+    plant: PlantConfig = Field(default_factory=PlantConfig)
     source: Path | None = Field(default=None, exclude=True)
 
     def controller_params(self) -> BaseModel:

@@ -23,6 +23,7 @@ from .errors import ConfigError, SimulationError
 from .integrators import rk4_step
 from .metrics import compute_metrics
 from .motor import Motors
+from .perturbation import plant_robot
 from .plant import ElectricRobot, Plant
 from .result import Result
 from .robot import Robot
@@ -45,10 +46,13 @@ class Setup:
     x0: np.ndarray
 
 
-def build(config: Config) -> Setup:
-    """config -> robot + motors -> plant, controller, reference, disturbance."""
+def build(config: Config, robot: Robot | None = None) -> Setup:
+    """config -> robot + motors -> plant, controller, reference, disturbance.
+
+    ``robot``: the config's robot if already loaded (a sweep worker caches it).
+    """
     src = config.source
-    robot = Robot.from_config(config)
+    robot = Robot.from_config(config) if robot is None else robot
     n = robot.n
     try:
         motors = Motors.from_config(config.motors, n, file=src)
@@ -64,7 +68,8 @@ def build(config: Config) -> Setup:
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
     _check_limits(robot, traj, q0, src)
-    plant = ElectricRobot(robot, motors)
+    # the plant simulates the robot as changed by the 'plant:' section
+    plant = ElectricRobot(plant_robot(robot, config.plant, src), motors)
     x0 = plant.initial_state(q0, v0, {"Ia": i0})
     return Setup(config, robot, motors, plant, controller, traj, dist, x0)
 

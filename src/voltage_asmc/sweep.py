@@ -1,0 +1,519 @@
+"""Sweeps and Monte Carlo studies: many runs of one base config, in parallel.
+
+A sweep file (YAML) names a base config and the values to vary::
+
+    base: scara.yaml                  # relative to the sweep file
+    out: ../results/my-sweep          # optional (default results/<sweep name>)
+    grid:                             # every combination, first key slowest
+      disturbance.amplitude: [0, 2, 5]
+      controller.type: [asmc, dsmc]
+    random:                           # `samples` draws, the same at every grid point
+      samples: 100
+      seed: 1
+      plant.mass_scale: {uniform: [0.8, 1.2], size: 3}   # size: a list of 3 draws
+      motors.Km: {normal: [0.26, 0.013]}
+      trajectory.amplitude: {choice: [0.4, 0.6]}
+
+Keys are dotted config keys, applied to the base with
+:func:`~voltage_asmc.config.apply_overrides` (as ``--set`` does). Run ``i`` is
+grid point ``i // samples``, sample ``i % samples``.
+
+Reproducibility: every random value is drawn up front, in the parent, from one
+``numpy.random.Generator(PCG64(seed))``, key by key in sorted key order, all
+samples of a key in one call. The samples therefore depend only on the seed and
+the ``random:`` section (not on the YAML key order, the machine or the workers).
+
+Engine: joblib process workers (``jobs``, default all cores) or a Dask
+distributed cluster (``scheduler``). A worker receives the base config as plain
+data plus the run's values, builds the robot itself and caches it per process;
+no Pinocchio object crosses a process boundary. The parent writes one CSV row
+per finished run (:mod:`voltage_asmc.sweep_table`) and the summary at the end
+(:mod:`voltage_asmc.sweep_summary`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import os
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .atomic import atomic_write_text
+from .config import (
+    _DISTURBANCES,
+    Config,
+    _read_yaml,
+    apply_overrides,
+    config_from_dict,
+    format_validation_error,
+    unknown_key_message,
+)
+from .errors import ConfigError, VoltageAsmcError
+from .metrics import METRICS
+from .robot import Robot
+
+# ----------------------------------------------------------------- the sweep file
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Distribution(_Strict):
+    """One random key: exactly one of ``uniform: [lo, hi]``, ``normal: [mean, std]``,
+    ``choice: [v1, v2, ...]``; ``size: k`` draws a list of k values (e.g. one per joint)."""
+
+    uniform: tuple[float, float] | None = None
+    normal: tuple[float, Annotated[float, Field(ge=0)]] | None = None
+    choice: Annotated[list[Any], Field(min_length=1)] | None = None
+    size: Annotated[int, Field(ge=1)] | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Distribution:
+        kinds = [k for k in ("uniform", "normal", "choice") if getattr(self, k) is not None]
+        if len(kinds) != 1:
+            raise ValueError(
+                "give exactly one of 'uniform: [lo, hi]', 'normal: [mean, std]', "
+                f"'choice: [values]' (got {', '.join(kinds) or 'none'})"
+            )
+        if self.uniform is not None and self.uniform[0] > self.uniform[1]:
+            raise ValueError(f"uniform: [lo, hi] needs lo <= hi, got {list(self.uniform)}")
+        return self
+
+    def draw(self, rng: np.random.Generator, samples: int) -> list[Any]:
+        """``samples`` values (each a list if ``size`` is given), in one generator call."""
+        shape = (samples,) if self.size is None else (samples, self.size)
+        if self.uniform is not None:
+            return rng.uniform(self.uniform[0], self.uniform[1], shape).tolist()
+        if self.normal is not None:
+            return rng.normal(self.normal[0], self.normal[1], shape).tolist()
+        # index the original list so that strings, ints and lists keep their type
+        idx = rng.integers(0, len(self.choice), shape).tolist()
+        return [self.choice[i] if self.size is None else [self.choice[j] for j in i] for i in idx]
+
+
+class RandomSpec(BaseModel):
+    """``random:``: ``samples``, ``seed`` and dotted keys -> :class:`Distribution`."""
+
+    model_config = ConfigDict(extra="allow")
+    samples: Annotated[int, Field(ge=1)]
+    seed: Annotated[int, Field(ge=0)]
+
+    @property
+    def keys(self) -> dict[str, Distribution]:
+        return dict(self.__pydantic_extra__ or {})
+
+
+class SweepSpec(_Strict):
+    base: str
+    out: str | None = None
+    grid: dict[str, Annotated[list[Any], Field(min_length=1)]] = Field(default_factory=dict)
+    random: RandomSpec | None = None
+
+
+def _section_keys() -> dict[str, list[str]]:
+    """Config section -> the keys a sweep may set in it (for typo messages)."""
+    from .controllers import REGISTRY
+
+    out: dict[str, list[str]] = {}
+    for name, f in Config.model_fields.items():
+        if name == "source":
+            continue
+        if name == "controller":
+            keys = {"type"}
+            for cls in REGISTRY.values():
+                keys |= {fi.alias or n for n, fi in cls.Params.model_fields.items()}
+        elif name == "disturbance":
+            keys = {n for m in _DISTURBANCES for n in m.model_fields}
+        else:
+            keys = set(f.annotation.model_fields)
+        out[name] = sorted(keys)
+    return out
+
+
+def _check_key(key: str, where: str, file: Path) -> None:
+    """A swept key must name a config section and one of its keys (deeper parts, as in
+    ``robot.locked.joint4``, are left to the config's own validation)."""
+    sections = _section_keys()
+    parts = key.split(".")
+    if any(not p for p in parts):
+        raise ConfigError(f"'{key}' is not a dotted config key", f"{where}.{key}", file)
+    if parts[0] not in sections:
+        raise ConfigError(unknown_key_message(parts[0], list(sections)), f"{where}.{key}", file)
+    if len(parts) > 1 and parts[1] not in sections[parts[0]]:
+        raise ConfigError(
+            unknown_key_message(parts[1], sections[parts[0]]) + f" (in section '{parts[0]}')",
+            f"{where}.{key}",
+            file,
+        )
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run: its index in the sweep and the values it sets (dotted key -> value)."""
+
+    run_id: int
+    values: dict[str, Any]
+
+
+@dataclass
+class Sweep:
+    """A loaded sweep: the spec, the base config as data, and every run in order."""
+
+    file: Path
+    spec: SweepSpec
+    base: Path
+    base_data: dict
+    keys: list[str]  # swept keys: grid keys as written, then random keys sorted
+    runs: list[Run]
+
+    @property
+    def grid_keys(self) -> list[str]:
+        return list(self.spec.grid)
+
+    def default_out(self) -> Path:
+        if self.spec.out is not None:
+            p = Path(self.spec.out).expanduser()
+            return (p if p.is_absolute() else self.file.parent / p).resolve()
+        return Path("results", self.file.stem).resolve()
+
+    def identity(self) -> dict[str, Any]:
+        """What makes two sweeps the same (stored as DIR/sweep.yaml, checked on resume)."""
+        return {
+            "base": str(self.base),
+            "base_sha256": hashlib.sha256(self.base.read_bytes()).hexdigest(),
+            "spec": self.spec.model_dump(mode="json", exclude_none=True),
+            "runs": len(self.runs),
+        }
+
+
+def draw_samples(random: RandomSpec) -> list[dict[str, Any]]:
+    """``random.samples`` dicts of drawn values, from Generator(PCG64(seed)), keys sorted."""
+    rng = np.random.Generator(np.random.PCG64(random.seed))
+    columns = {key: dist.draw(rng, random.samples) for key, dist in sorted(random.keys.items())}
+    return [{k: col[i] for k, col in columns.items()} for i in range(random.samples)]
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and check a sweep file and expand it into runs.
+
+    Raises:
+        ConfigError: malformed YAML, unknown key, bad distribution, missing base
+            (naming the sweep file and the field).
+    """
+    file = Path(path).resolve()
+    data = _read_yaml(file)
+    try:
+        spec = SweepSpec.model_validate(data)
+    except ValidationError as exc:
+        where, reason = format_validation_error(exc, SweepSpec)
+        raise ConfigError(reason, where, file) from None
+    random = spec.random
+    if random is not None:
+        checked = {}
+        for key, raw in random.keys.items():
+            try:
+                checked[key] = Distribution.model_validate(raw)
+            except ValidationError as exc:
+                sub, reason = format_validation_error(exc, Distribution, prefix=f"random.{key}")
+                raise ConfigError(reason, sub, file) from None
+        random.__pydantic_extra__ = checked
+    if not spec.grid and (random is None or not random.keys):
+        raise ConfigError("nothing to sweep: give 'grid:' keys or 'random:' keys", None, file)
+    for key in spec.grid:
+        _check_key(key, "grid", file)
+    for key in random.keys if random is not None else ():
+        _check_key(key, "random", file)
+        if key in spec.grid:
+            raise ConfigError("a key is either in 'grid:' or in 'random:', not both", key, file)
+    base = Path(spec.base).expanduser()
+    base = (base if base.is_absolute() else file.parent / base).resolve()
+    if not base.is_file():
+        raise ConfigError(f"base config not found ({base})", "base", file)
+    base_data = _read_yaml(base)
+    keys = list(spec.grid) + (sorted(random.keys) if random is not None else [])
+    points = [
+        dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
+    ]
+    samples = draw_samples(random) if random is not None else [{}]
+    runs = [
+        Run(i, {**point, **sample})
+        for i, (point, sample) in enumerate(itertools.product(points, samples))
+    ]
+    return Sweep(file, spec, base, base_data, keys, runs)
+
+
+# ----------------------------------------------------------------- one run (in a worker)
+
+
+@dataclass(frozen=True)
+class Task:
+    """What a worker needs for one run (plain data only: it is pickled)."""
+
+    run_id: int
+    base_data: dict
+    base: str
+    values: dict[str, Any]
+    keep_dir: str | None = None
+
+
+_ROBOTS: dict[tuple, Robot] = {}
+_ROBOTS_LOCK = threading.Lock()
+
+
+def cached_robot(cfg: Config) -> Robot:
+    """The config's robot, built once per process (and per URDF file version)."""
+    rc = cfg.robot
+    if rc.urdf is not None:
+        path = cfg.resolve_path(rc.urdf)
+        stat = path.stat() if path.is_file() else None
+        source: tuple = (str(path), stat and stat.st_mtime_ns, stat and stat.st_size)
+    else:
+        source = ("example-robot-data", rc.example_robot_data)
+    key = (
+        source,
+        None if rc.joints is None else tuple(rc.joints),
+        tuple(sorted(rc.locked.items())),
+    )
+    with _ROBOTS_LOCK:
+        robot = _ROBOTS.get(key)
+    if robot is None:
+        robot = Robot.from_config(cfg)
+        with _ROBOTS_LOCK:
+            _ROBOTS[key] = robot
+    return robot
+
+
+def run_one(task: Task) -> dict[str, Any]:
+    """Build and simulate one run; never raises for a failing run.
+
+    Returns {run_id, status ('ok' | 'failed'), error, metrics: {column: value},
+    wall_time_s} where metric columns are ``<metric>_<joint name>``.
+    """
+    from .simulator import build, simulate
+
+    start = time.perf_counter()
+    metrics: dict[str, float] = {}
+    status, error = "ok", ""
+    try:
+        data = apply_overrides(task.base_data, task.values, Path(task.base))
+        cfg = config_from_dict(data, task.base)
+        result = simulate(build(cfg, robot=cached_robot(cfg)))
+        for name in METRICS:
+            for joint, value in zip(result.joint_names, result.metrics[name], strict=True):
+                metrics[f"{name}_{joint}"] = value
+        if task.keep_dir is not None:
+            result.metrics["joint_units"] = result.units["q"]
+            result.save(Path(task.keep_dir))
+    except VoltageAsmcError as exc:  # a diverging run, a bad value: recorded, the sweep goes on
+        status, error = "failed", str(exc)
+    except Exception as exc:  # anything else in one run must not stop the others either
+        status, error = "failed", f"{type(exc).__name__}: {exc}"
+    return {
+        "run_id": task.run_id,
+        "status": status,
+        "error": error,
+        "metrics": metrics,
+        "wall_time_s": time.perf_counter() - start,
+    }
+
+
+# ----------------------------------------------------------------- engines
+
+
+def _local(tasks: list[Task], jobs: int) -> Iterator[dict]:
+    if jobs == 1:
+        for task in tasks:
+            yield run_one(task)
+        return
+    from joblib import Parallel, delayed
+
+    # one task per dispatch so that each row is written as soon as its run ends
+    parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
+    yield from parallel(delayed(run_one)(task) for task in tasks)
+
+
+def _dask(tasks: list[Task], address: str) -> Iterator[dict]:
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise ConfigError(
+            "--scheduler needs Dask: pip install 'voltage-asmc[dask]'", "--scheduler"
+        ) from None
+    try:
+        client = Client(address, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        raise ConfigError(
+            f"cannot reach the Dask scheduler at {address!r}: {exc}", "--scheduler"
+        ) from None
+    with client:
+        futures = client.map(run_one, tasks, pure=False)
+        ids = {f.key: t.run_id for f, t in zip(futures, tasks, strict=True)}
+        for fut in as_completed(futures):
+            try:
+                yield fut.result()
+            except Exception as exc:  # the worker itself died (killed, out of memory)
+                yield {
+                    "run_id": ids[fut.key],
+                    "status": "failed",
+                    "error": f"Dask worker failed: {type(exc).__name__}: {exc}",
+                    "metrics": {},
+                    "wall_time_s": float("nan"),
+                }
+            fut.release()
+
+
+# ----------------------------------------------------------------- the sweep
+
+
+@dataclass
+class SweepOutcome:
+    """What :func:`run_sweep` did."""
+
+    out_dir: Path
+    total: int
+    skipped: int  # already recorded (resume)
+    ok: int
+    failed: int
+    metric: str
+    joints: list[str]
+    summary: list = field(default_factory=list)  # sweep_summary.GroupStats
+
+
+def run_sweep(
+    sweep: str | Path | Sweep,
+    out_dir: str | Path | None = None,
+    *,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    keep_timeseries: bool = False,
+    metric: str = "rms_error_steady",
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepOutcome:
+    """Run every run of a sweep not yet recorded in ``out_dir/sweep.csv``.
+
+    Writes ``sweep.csv`` (one row per run, appended as runs finish, sorted by
+    run id at the end), ``sweep.yaml`` (what the sweep was), ``summary.md``,
+    ``summary.png`` and, with ``keep_timeseries``, ``runs/<run id>/``.
+
+    Args:
+        jobs: local worker processes (default: all cores); ignored with ``scheduler``.
+        scheduler: address of a Dask distributed scheduler, e.g. ``tcp://host:8786``.
+        resume: skip the runs already in ``sweep.csv`` (else an existing one is an error).
+        metric: metric of the summary (a key of :data:`voltage_asmc.metrics.METRICS`).
+
+    Raises:
+        ConfigError: bad sweep file, base config, metric, or an out_dir that holds
+            another sweep (or this one, without ``resume``).
+    """
+    from .sweep_summary import summarize, write_summary
+    from .sweep_table import SweepTable
+
+    if metric not in METRICS:
+        raise ConfigError(
+            unknown_key_message(metric, list(METRICS)).replace("key", "metric", 1), "--metric"
+        )
+    sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
+    out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
+    # the base config must be valid by itself: it fixes the joints (the CSV columns)
+    base_cfg = config_from_dict(sw.base_data, sw.base)
+    robot = cached_robot(base_cfg)
+    joints, units = robot.names, [j.unit for j in robot.joints]
+    header = (
+        ["run_id", *sw.keys]
+        + [f"{m}_{j}" for m in METRICS for j in joints]
+        + ["status", "error", "wall_time_s"]
+    )
+
+    out.mkdir(parents=True, exist_ok=True)
+    _claim(out, sw, resume)
+    table = SweepTable.open(out / "sweep.csv", header, resume=resume)
+    done = table.recorded_ids()
+    width = max(4, len(str(len(sw.runs) - 1)))
+    tasks = [
+        Task(
+            run.run_id,
+            sw.base_data,
+            str(sw.base),
+            run.values,
+            str(out / "runs" / f"{run.run_id:0{width}d}") if keep_timeseries else None,
+        )
+        for run in sw.runs
+        if run.run_id not in done
+    ]
+    values = {run.run_id: run.values for run in sw.runs}
+    total, count = len(sw.runs), len(done)
+    if progress is not None:
+        progress(count, total)
+    if tasks:
+        engine = (
+            _dask(tasks, scheduler)
+            if scheduler
+            else _local(tasks, max(1, min(jobs or os.cpu_count() or 1, len(tasks))))
+        )
+        try:
+            for res in engine:
+                table.append(_row(res, values[res["run_id"]], sw.keys, header))
+                count += 1
+                if progress is not None:
+                    progress(count, total)
+        finally:
+            table.close()
+    else:
+        table.close()
+    rows = table.finish()  # sorted by run id, rewritten atomically
+    controller = str((sw.base_data.get("controller") or {}).get("type", "asmc"))
+    stats = summarize(rows, sw.grid_keys, controller, metric, joints)
+    write_summary(out, stats, rows, sw, metric, joints, units)
+    ok = sum(r["status"] == "ok" for r in rows)
+    return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)
+
+
+def cell(value: Any) -> str:
+    """A swept value as CSV text: strings as they are, anything else as JSON."""
+    import json
+
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def _row(res: dict, values: dict[str, Any], keys: list[str], header: list[str]) -> list[str]:
+    row = {"run_id": str(res["run_id"]), **{k: cell(values[k]) for k in keys}}
+    row.update({k: repr(float(v)) for k, v in res["metrics"].items()})
+    # one line per record: a message never breaks a row
+    row["status"] = res["status"]
+    row["error"] = " ".join(str(res["error"]).split())
+    row["wall_time_s"] = f"{res['wall_time_s']:.4f}"
+    return [row.get(col, "") for col in header]
+
+
+def _claim(out: Path, sw: Sweep, resume: bool) -> None:
+    """Write DIR/sweep.yaml, or check that DIR holds this very sweep."""
+    marker = out / "sweep.yaml"
+    ident = sw.identity()
+    if marker.is_file():
+        old = yaml.safe_load(marker.read_text())
+        if not resume:
+            raise ConfigError(
+                f"{out} already holds a sweep; pass --resume to finish it, or choose another --out",
+                "--out",
+            )
+        if old != ident:
+            changed = sorted(k for k in ident if (old or {}).get(k) != ident[k])
+            raise ConfigError(
+                f"{out} holds a different sweep (changed: {', '.join(changed)}); "
+                f"--resume needs the same sweep file and base config, or choose another --out",
+                "--out",
+            )
+        return
+    atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
+    os.chmod(marker, 0o644)  # mkstemp made it private

@@ -1,0 +1,127 @@
+"""``DIR/sweep.csv``: one row per finished run, never a half-written one.
+
+The parent process appends each row as one ``write`` of one whole line on a
+file opened with ``O_APPEND`` and ``fsync``s it, so a sweep killed at any
+moment leaves whole rows, at worst followed by one partial line (a kill in the
+middle of that write); :meth:`SweepTable.open` with ``resume`` drops such a
+line. Values never contain a newline (the sweep flattens error messages), so
+a line is a record. At the end the file is rewritten sorted by run id, through
+a temporary file (atomic).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+from pathlib import Path
+
+from .atomic import atomic_write_text
+from .errors import ConfigError
+
+
+def csv_line(values: list[str]) -> str:
+    """One CSV record as a single line ending in a newline."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(values)
+    return buf.getvalue()
+
+
+class SweepTable:
+    """An append-only CSV with a fixed header; rows are lists of strings."""
+
+    def __init__(self, path: Path, header: list[str], rows: dict[int, list[str]]):
+        self.path = path
+        self.header = header
+        self._rows = rows
+        self._fd: int | None = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+
+    @classmethod
+    def open(cls, path: str | Path, header: list[str], *, resume: bool) -> SweepTable:
+        """Start ``path`` (header only) or, with ``resume``, continue it.
+
+        Raises:
+            ConfigError: the file exists without ``resume``, has another header,
+                or a damaged row.
+        """
+        path = Path(path)
+        rows: dict[int, list[str]] = {}
+        exists = path.is_file() and path.stat().st_size > 0
+        if exists and not resume:
+            raise ConfigError(
+                "already exists; pass --resume to finish that sweep, or choose another --out",
+                None,
+                path,
+            )
+        fresh = not exists
+        if exists:
+            raw = path.read_bytes()
+            end = raw.rfind(b"\n") + 1
+            if end < len(raw):  # killed in the middle of a write: drop the partial line
+                os.truncate(path, end)
+                raw = raw[:end]
+            lines = raw.decode().splitlines()
+            fresh = not lines
+            if lines:
+                found = next(csv.reader([lines[0]]))
+                if found != header:
+                    raise ConfigError(
+                        "has other columns than this sweep writes (another sweep or base "
+                        "config); choose another --out",
+                        None,
+                        path,
+                    )
+                for number, line in enumerate(lines[1:], start=2):
+                    row = next(csv.reader([line]))
+                    if len(row) != len(header) or not row[0].isdigit():
+                        raise ConfigError(
+                            f"line {number} is damaged ({len(row)} of {len(header)} values); "
+                            f"remove it to resume",
+                            None,
+                            path,
+                        )
+                    rows.setdefault(int(row[0]), row)
+        table = cls(path, header, rows)
+        if fresh:
+            table._write(csv_line(header))
+            _fsync_dir(path.parent)
+        return table
+
+    def recorded_ids(self) -> set[int]:
+        """Run ids with a row (ok or failed)."""
+        return set(self._rows)
+
+    def append(self, row: list[str]) -> None:
+        """Record one finished run: one whole line, on disk when this returns."""
+        if len(row) != len(self.header):
+            raise ValueError(f"{len(row)} values for {len(self.header)} columns")
+        self._write(csv_line(row))
+        self._rows.setdefault(int(row[0]), row)
+
+    def _write(self, line: str) -> None:
+        data = line.encode()
+        written = os.write(self._fd, data)
+        while written < len(data):  # a regular file writes it all; be safe anyway
+            written += os.write(self._fd, data[written:])
+        os.fsync(self._fd)
+
+    def close(self) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+    def finish(self) -> list[dict[str, str]]:
+        """Close, rewrite the file sorted by run id (atomically) and return its rows."""
+        self.close()
+        ordered = [self._rows[k] for k in sorted(self._rows)]
+        atomic_write_text(self.path, "".join(csv_line(r) for r in [self.header, *ordered]))
+        os.chmod(self.path, 0o644)  # mkstemp made it private
+        return [dict(zip(self.header, r, strict=True)) for r in ordered]
+
+
+def _fsync_dir(folder: Path) -> None:
+    fd = os.open(folder, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
