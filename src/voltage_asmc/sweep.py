@@ -329,6 +329,32 @@ def run_one(task: Task) -> dict[str, Any]:
 
 # ----------------------------------------------------------------- engines
 
+_WATCHDOG: threading.Thread | None = None
+
+
+def _exit_with_parent(parent_pid: int) -> None:
+    """In a pool worker: exit as soon as the sweep that started it is gone.
+
+    joblib's (loky) workers of a killed parent neither die nor stop working
+    through their queue; a daemon thread that watches the parent pid ends them.
+    """
+    global _WATCHDOG
+    if _WATCHDOG is not None or os.getpid() == parent_pid:
+        return
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(0.2)
+        os._exit(1)
+
+    _WATCHDOG = threading.Thread(target=watch, name="voltage-asmc-parent-watch", daemon=True)
+    _WATCHDOG.start()
+
+
+def _pool_run(task: Task, parent_pid: int) -> dict[str, Any]:
+    _exit_with_parent(parent_pid)
+    return run_one(task)
+
 
 def _local(tasks: list[Task], jobs: int) -> Iterator[dict]:
     if jobs == 1:
@@ -339,7 +365,7 @@ def _local(tasks: list[Task], jobs: int) -> Iterator[dict]:
 
     # one task per dispatch so that each row is written as soon as its run ends
     parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
-    yield from parallel(delayed(run_one)(task) for task in tasks)
+    yield from parallel(delayed(_pool_run)(task, os.getpid()) for task in tasks)
 
 
 def _dask(tasks: list[Task], address: str) -> Iterator[dict]:

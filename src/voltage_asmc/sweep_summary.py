@@ -84,7 +84,7 @@ def summarize(
 
 
 def _fmt(x: float) -> str:
-    return "-" if not np.isfinite(x) else f"{x:.3g}"
+    return "-" if not np.isfinite(x) else f"{x:.4g}"
 
 
 def markdown(
