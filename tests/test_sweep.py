@@ -20,7 +20,8 @@ import yaml
 
 from voltage_asmc import ConfigError
 from voltage_asmc.cli import main
-from voltage_asmc.sweep import load_sweep, run_sweep
+from voltage_asmc.controllers import REGISTRY, Controller, ControllerParams
+from voltage_asmc.sweep import load_sweep, run_data, run_sweep
 
 ROOT = Path(__file__).parents[1]
 
@@ -301,4 +302,64 @@ def test_cli_bad_sweep_exits_2_without_traceback(tmp_path, capsys):
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "motors.Rr" in err
+    assert not (tmp_path / "out").exists()
+
+
+class _PD(Controller):
+    """U = kp e + kd e_dot [V]: a model-free test controller with other gains than asmc."""
+
+    name = "test_pd"
+
+    class Params(ControllerParams):
+        kp: float = 200.0
+        kd: float = 20.0
+
+    def reset(self) -> None:
+        pass
+
+    def compute(self, t, q, q_dot, ref, q_ddot=None):
+        return self.params.kp * (ref.q - q) + self.params.kd * (ref.q_dot - q_dot)
+
+
+def test_another_controller_type_gets_its_own_gains(tmp_path, monkeypatch):
+    """Sweeping controller.type: the base's asmc gains (lambda, theta, ...) are not
+    handed to another law; it runs with its defaults, and a swept gain of its own
+    applies on top."""
+    monkeypatch.setitem(REGISTRY, "test_pd", _PD)
+    write_base(tmp_path, duration=0.05)
+    spec = {"grid": {"controller.type": ["asmc", "test_pd"]}}
+    rows = {r["controller.type"]: r for r in _run(tmp_path, spec)}
+    assert rows["asmc"]["status"] == rows["test_pd"]["status"] == "ok"
+    assert rows["asmc"]["rms_error_joint1"] != rows["test_pd"]["rms_error_joint1"]
+    data = run_data({"controller": {"type": "asmc", "lambda": 3.0}}, {"controller.type": "test_pd",
+                    "controller.kp": 50.0})  # fmt: skip
+    assert data["controller"] == {"type": "test_pd", "kp": 50.0}
+    # a gains block of the base for that type (the `controllers:` section) is used
+    data = run_data({"controllers": {"test_pd": {"kd": 1.0}}}, {"controller.type": "test_pd"})
+    assert data["controller"] == {"type": "test_pd", "kd": 1.0}
+
+
+def _run(folder: Path, spec: dict) -> list[dict[str, str]]:
+    run_sweep(write_sweep(folder, spec), folder / "out", jobs=1)
+    return read_rows(folder / "out")
+
+
+def test_keep_timeseries_saves_every_run(tmp_path):
+    """--keep-timeseries: DIR/runs/<id>/ is each run's result, matching its row."""
+    from voltage_asmc import load_result
+
+    write_base(tmp_path, duration=0.05)
+    sweep = write_sweep(tmp_path, {"grid": {"controller.lambda": [5, 10]}})
+    run_sweep(sweep, tmp_path / "out", jobs=1, keep_timeseries=True)
+    for row in read_rows(tmp_path / "out"):
+        result = load_result(tmp_path / "out" / "runs" / f"{int(row['run_id']):04d}")
+        assert result.config["controller"]["lambda"] == float(row["controller.lambda"])
+        assert repr(result.metrics["iae"][2]) == row["iae_joint3"]
+
+
+def test_bad_metric_writes_nothing(tmp_path):
+    write_base(tmp_path, duration=0.05)
+    sweep = write_sweep(tmp_path, {"grid": {"controller.lambda": [5]}})
+    with pytest.raises(ConfigError, match="did you mean 'rms_error'"):
+        run_sweep(sweep, tmp_path / "out", metric="rms_eror")
     assert not (tmp_path / "out").exists()

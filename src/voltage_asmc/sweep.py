@@ -33,6 +33,8 @@ per finished run (:mod:`voltage_asmc.sweep_table`) and the summary at the end
 
 from __future__ import annotations
 
+import copy
+import difflib
 import hashlib
 import itertools
 import os
@@ -60,6 +62,8 @@ from .config import (
 from .errors import ConfigError, VoltageAsmcError
 from .metrics import METRICS
 from .robot import Robot
+
+CONTROLLER_TYPE = "controller.type"
 
 # ----------------------------------------------------------------- the sweep file
 
@@ -120,7 +124,7 @@ class SweepSpec(_Strict):
     random: RandomSpec | None = None
 
 
-def _section_keys() -> dict[str, list[str]]:
+def _section_keys() -> dict[str, list[str] | None]:
     """Config section -> the keys a sweep may set in it (for typo messages)."""
     from .controllers import REGISTRY
 
@@ -134,9 +138,11 @@ def _section_keys() -> dict[str, list[str]]:
                 keys |= {fi.alias or n for n, fi in cls.Params.model_fields.items()}
         elif name == "disturbance":
             keys = {n for m in _DISTURBANCES for n in m.model_fields}
-        else:
+        elif isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel):
             keys = set(f.annotation.model_fields)
-        out[name] = sorted(keys)
+        else:  # a free mapping: its keys are checked by the config itself
+            keys = None
+        out[name] = None if keys is None else sorted(keys)
     return out
 
 
@@ -149,9 +155,10 @@ def _check_key(key: str, where: str, file: Path) -> None:
         raise ConfigError(f"'{key}' is not a dotted config key", f"{where}.{key}", file)
     if parts[0] not in sections:
         raise ConfigError(unknown_key_message(parts[0], list(sections)), f"{where}.{key}", file)
-    if len(parts) > 1 and parts[1] not in sections[parts[0]]:
+    allowed = sections[parts[0]]
+    if len(parts) > 1 and allowed is not None and parts[1] not in allowed:
         raise ConfigError(
-            unknown_key_message(parts[1], sections[parts[0]]) + f" (in section '{parts[0]}')",
+            unknown_key_message(parts[1], allowed) + f" (in section '{parts[0]}')",
             f"{where}.{key}",
             file,
         )
@@ -255,6 +262,24 @@ def load_sweep(path: str | Path) -> Sweep:
 # ----------------------------------------------------------------- one run (in a worker)
 
 
+def run_data(base_data: dict, values: dict[str, Any], file: Path | None = None) -> dict:
+    """The config data of one run: the base with the run's values applied.
+
+    A run whose ``controller.type`` differs from the base's gets that
+    controller's own gains, from the base's ``controllers.<type>`` block if it
+    has one, else the controller's defaults (the paper's values): the base's
+    gains belong to another control law. Other swept ``controller.*`` keys apply
+    on top.
+    """
+    data = copy.deepcopy(base_data)
+    new_type = values.get(CONTROLLER_TYPE)
+    base_type = (data.get("controller") or {}).get("type", "asmc")
+    if new_type is not None and new_type != base_type:
+        gains = (data.get("controllers") or {}).get(new_type) or {}
+        data["controller"] = {**gains, "type": new_type}
+    return apply_overrides(data, values, file)
+
+
 @dataclass(frozen=True)
 class Task:
     """What a worker needs for one run (plain data only: it is pickled)."""
@@ -305,7 +330,7 @@ def run_one(task: Task) -> dict[str, Any]:
     metrics: dict[str, float] = {}
     status, error = "ok", ""
     try:
-        data = apply_overrides(task.base_data, task.values, Path(task.base))
+        data = run_data(task.base_data, task.values, Path(task.base))
         cfg = config_from_dict(data, task.base)
         result = simulate(build(cfg, robot=cached_robot(cfg)))
         for name in METRICS:
@@ -368,34 +393,39 @@ def _local(tasks: list[Task], jobs: int) -> Iterator[dict]:
     yield from parallel(delayed(_pool_run)(task, os.getpid()) for task in tasks)
 
 
-def _dask(tasks: list[Task], address: str) -> Iterator[dict]:
+def connect(address: str):
+    """A Dask distributed client of the scheduler at ``address`` (raises ConfigError)."""
     try:
-        from dask.distributed import Client, as_completed
+        from dask.distributed import Client
     except ImportError:
         raise ConfigError(
             "--scheduler needs Dask: pip install 'voltage-asmc[dask]'", "--scheduler"
         ) from None
     try:
-        client = Client(address, timeout="10s")
-    except (OSError, TimeoutError) as exc:
+        return Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
         raise ConfigError(
             f"cannot reach the Dask scheduler at {address!r}: {exc}", "--scheduler"
         ) from None
-    with client:
-        futures = client.map(run_one, tasks, pure=False)
-        ids = {f.key: t.run_id for f, t in zip(futures, tasks, strict=True)}
-        for fut in as_completed(futures):
-            try:
-                yield fut.result()
-            except Exception as exc:  # the worker itself died (killed, out of memory)
-                yield {
-                    "run_id": ids[fut.key],
-                    "status": "failed",
-                    "error": f"Dask worker failed: {type(exc).__name__}: {exc}",
-                    "metrics": {},
-                    "wall_time_s": float("nan"),
-                }
-            fut.release()
+
+
+def _dask(tasks: list[Task], client) -> Iterator[dict]:
+    from dask.distributed import as_completed
+
+    futures = client.map(run_one, tasks, pure=False)
+    ids = {f.key: t.run_id for f, t in zip(futures, tasks, strict=True)}
+    for fut in as_completed(futures):
+        try:
+            yield fut.result()
+        except Exception as exc:  # the worker itself died (killed, out of memory)
+            yield {
+                "run_id": ids[fut.key],
+                "status": "failed",
+                "error": f"Dask worker failed: {type(exc).__name__}: {exc}",
+                "metrics": {},
+                "wall_time_s": float("nan"),
+            }
+        fut.release()
 
 
 # ----------------------------------------------------------------- the sweep
@@ -442,25 +472,46 @@ def run_sweep(
         ConfigError: bad sweep file, base config, metric, or an out_dir that holds
             another sweep (or this one, without ``resume``).
     """
-    from .sweep_summary import summarize, write_summary
-    from .sweep_table import SweepTable
-
     if metric not in METRICS:
+        close = difflib.get_close_matches(metric, list(METRICS), n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
         raise ConfigError(
-            unknown_key_message(metric, list(METRICS)).replace("key", "metric", 1), "--metric"
+            f"unknown metric '{metric}'{hint} Allowed: {', '.join(METRICS)}", "--metric"
         )
     sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
     # the base config must be valid by itself: it fixes the joints (the CSV columns)
     base_cfg = config_from_dict(sw.base_data, sw.base)
     robot = cached_robot(base_cfg)
+    # reach the cluster before anything is written
+    client = connect(scheduler) if scheduler else None
+    try:
+        return _run(sw, out, client, jobs, resume, keep_timeseries, metric, progress, robot)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run(
+    sw: Sweep,
+    out: Path,
+    client,
+    jobs: int | None,
+    resume: bool,
+    keep_timeseries: bool,
+    metric: str,
+    progress: Callable[[int, int], None] | None,
+    robot: Robot,
+) -> SweepOutcome:
+    from .sweep_summary import summarize, write_summary
+    from .sweep_table import SweepTable
+
     joints, units = robot.names, [j.unit for j in robot.joints]
     header = (
         ["run_id", *sw.keys]
         + [f"{m}_{j}" for m in METRICS for j in joints]
         + ["status", "error", "wall_time_s"]
     )
-
     out.mkdir(parents=True, exist_ok=True)
     _claim(out, sw, resume)
     table = SweepTable.open(out / "sweep.csv", header, resume=resume)
@@ -483,8 +534,8 @@ def run_sweep(
         progress(count, total)
     if tasks:
         engine = (
-            _dask(tasks, scheduler)
-            if scheduler
+            _dask(tasks, client)
+            if client is not None
             else _local(tasks, max(1, min(jobs or os.cpu_count() or 1, len(tasks))))
         )
         try:
