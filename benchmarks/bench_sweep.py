@@ -15,13 +15,16 @@ folder, so the figures include the CSV rows, summary.md and summary.png.
 Printed: median wall time [s] and throughput [runs/min] of each, the speed-up
 serial / jobs 2 and the scaling efficiency speed-up / 2. The machine has 2
 cores shared with other users: the load average is printed before and after,
-and a busy machine lowers the parallel figures.
+and a busy machine lowers the parallel figures. Load-independent, the CPU time
+of the whole sweep (this process plus the reaped workers) serial vs jobs 2
+cold says what the parallel engine costs on top of the runs themselves.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import resource
 import statistics
 import tempfile
 import time
@@ -53,11 +56,24 @@ def make_sweep(folder: Path, duration: float) -> Path:
     return path
 
 
-def timed(sweep: Path, out: Path, jobs: int) -> float:
+def cpu_seconds() -> float:
+    """User + system CPU time of this process and of its reaped children [s]."""
+    me, kids = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def timed(sweep: Path, out: Path, jobs: int, cpu: list[float] | None = None) -> float:
+    c0 = cpu_seconds()
     start = time.perf_counter()
     outcome = run_sweep(sweep, out, jobs=jobs)
     wall = time.perf_counter() - start
     assert outcome.ok == 20, f"{outcome.failed} runs failed"
+    if cpu is not None:
+        fresh_workers()  # reap the workers so that their CPU time is counted
+        cpu.append(cpu_seconds() - c0)
     return wall
 
 
@@ -78,10 +94,10 @@ def main() -> None:
         sweep = make_sweep(folder, args.duration)
         timed(sweep, folder / "warmup", 1)  # imports, robot cache, matplotlib
         times: dict[str, list[float]] = {"serial": [], "jobs 2, cold": [], "jobs 2, warm": []}
+        cpu: dict[str, list[float]] = {"serial": [], "jobs 2, cold": []}
         for r in range(args.repeats):
-            times["serial"].append(timed(sweep, folder / f"s{r}", 1))
-            fresh_workers()
-            times["jobs 2, cold"].append(timed(sweep, folder / f"c{r}", 2))
+            times["serial"].append(timed(sweep, folder / f"s{r}", 1, cpu["serial"]))
+            times["jobs 2, cold"].append(timed(sweep, folder / f"c{r}", 2, cpu["jobs 2, cold"]))
             times["jobs 2, warm"].append(timed(sweep, folder / f"w{r}", 2))
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     print(f"20 runs of {args.duration:g} s simulated, median of {args.repeats} repeats")
@@ -92,6 +108,12 @@ def main() -> None:
     for name in ("jobs 2, cold", "jobs 2, warm"):
         speedup = med["serial"] / med[name]
         print(f"  {name}: speed-up {speedup:.2f}x, scaling efficiency {speedup / 2:.0%}")
+    c_serial, c_cold = (statistics.median(cpu[k]) for k in ("serial", "jobs 2, cold"))
+    print(
+        f"  CPU time of the sweep: serial {c_serial:.2f} s, jobs 2 cold {c_cold:.2f} s "
+        f"(x{c_cold / c_serial:.2f}); on 2 idle cores the speed-up would be about "
+        f"2 / {c_cold / c_serial:.2f} = {2 * c_serial / c_cold:.2f}x"
+    )
 
 
 if __name__ == "__main__":

@@ -130,7 +130,11 @@ def sweep(
     ],
     jobs: Annotated[
         int | None,
-        typer.Option("--jobs", min=1, help="Local worker processes (default: all cores)."),
+        typer.Option(
+            "--jobs",
+            min=1,
+            help="Local worker processes (default: all cores; ignored with --scheduler).",
+        ),
     ] = None,
     scheduler: Annotated[
         str | None,

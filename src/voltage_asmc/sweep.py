@@ -37,6 +37,7 @@ import copy
 import difflib
 import hashlib
 import itertools
+import json
 import os
 import threading
 import time
@@ -106,15 +107,23 @@ class Distribution(_Strict):
 
 
 class RandomSpec(BaseModel):
-    """``random:``: ``samples``, ``seed`` and dotted keys -> :class:`Distribution`."""
+    """``random:``: ``samples``, ``seed`` and dotted keys -> a :class:`Distribution`
+    each (the extra keys, validated by :meth:`distributions`)."""
 
     model_config = ConfigDict(extra="allow")
     samples: Annotated[int, Field(ge=1)]
     seed: Annotated[int, Field(ge=0)]
 
-    @property
-    def keys(self) -> dict[str, Distribution]:
-        return dict(self.__pydantic_extra__ or {})
+    def distributions(self, file: Path | None = None) -> dict[str, Distribution]:
+        """Dotted key -> validated distribution (raises ConfigError naming the key)."""
+        out = {}
+        for key, raw in (self.model_extra or {}).items():
+            try:
+                out[key] = Distribution.model_validate(raw)
+            except ValidationError as exc:
+                sub, reason = format_validation_error(exc, Distribution, prefix=f"random.{key}")
+                raise ConfigError(reason, sub, file) from None
+        return out
 
 
 class SweepSpec(_Strict):
@@ -182,6 +191,7 @@ class Sweep:
     base_data: dict
     keys: list[str]  # swept keys: grid keys as written, then random keys sorted
     runs: list[Run]
+    distributions: dict[str, Distribution] = field(default_factory=dict)
 
     @property
     def grid_keys(self) -> list[str]:
@@ -203,11 +213,13 @@ class Sweep:
         }
 
 
-def draw_samples(random: RandomSpec) -> list[dict[str, Any]]:
-    """``random.samples`` dicts of drawn values, from Generator(PCG64(seed)), keys sorted."""
-    rng = np.random.Generator(np.random.PCG64(random.seed))
-    columns = {key: dist.draw(rng, random.samples) for key, dist in sorted(random.keys.items())}
-    return [{k: col[i] for k, col in columns.items()} for i in range(random.samples)]
+def draw_samples(
+    distributions: dict[str, Distribution], samples: int, seed: int
+) -> list[dict[str, Any]]:
+    """``samples`` dicts of drawn values, from Generator(PCG64(seed)), keys sorted."""
+    rng = np.random.Generator(np.random.PCG64(seed))
+    columns = {key: distributions[key].draw(rng, samples) for key in sorted(distributions)}
+    return [{k: col[i] for k, col in columns.items()} for i in range(samples)]
 
 
 def load_sweep(path: str | Path) -> Sweep:
@@ -225,20 +237,12 @@ def load_sweep(path: str | Path) -> Sweep:
         where, reason = format_validation_error(exc, SweepSpec)
         raise ConfigError(reason, where, file) from None
     random = spec.random
-    if random is not None:
-        checked = {}
-        for key, raw in random.keys.items():
-            try:
-                checked[key] = Distribution.model_validate(raw)
-            except ValidationError as exc:
-                sub, reason = format_validation_error(exc, Distribution, prefix=f"random.{key}")
-                raise ConfigError(reason, sub, file) from None
-        random.__pydantic_extra__ = checked
-    if not spec.grid and (random is None or not random.keys):
+    dists = random.distributions(file) if random is not None else {}
+    if not spec.grid and not dists:
         raise ConfigError("nothing to sweep: give 'grid:' keys or 'random:' keys", None, file)
     for key in spec.grid:
         _check_key(key, "grid", file)
-    for key in random.keys if random is not None else ():
+    for key in dists:
         _check_key(key, "random", file)
         if key in spec.grid:
             raise ConfigError("a key is either in 'grid:' or in 'random:', not both", key, file)
@@ -247,16 +251,16 @@ def load_sweep(path: str | Path) -> Sweep:
     if not base.is_file():
         raise ConfigError(f"base config not found ({base})", "base", file)
     base_data = _read_yaml(base)
-    keys = list(spec.grid) + (sorted(random.keys) if random is not None else [])
+    keys = list(spec.grid) + sorted(dists)
     points = [
         dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
     ]
-    samples = draw_samples(random) if random is not None else [{}]
+    samples = draw_samples(dists, random.samples, random.seed) if random is not None else [{}]
     runs = [
         Run(i, {**point, **sample})
         for i, (point, sample) in enumerate(itertools.product(points, samples))
     ]
-    return Sweep(file, spec, base, base_data, keys, runs)
+    return Sweep(file, spec, base, base_data, keys, runs, dists)
 
 
 # ----------------------------------------------------------------- one run (in a worker)
@@ -558,8 +562,6 @@ def _run(
 
 def cell(value: Any) -> str:
     """A swept value as CSV text: strings as they are, anything else as JSON."""
-    import json
-
     return value if isinstance(value, str) else json.dumps(value)
 
 
