@@ -66,6 +66,8 @@ def cpu_seconds() -> float:
 
 
 def timed(sweep: Path, out: Path, jobs: int, cpu: list[float] | None = None) -> float:
+    if cpu is not None:
+        fresh_workers()  # reap earlier workers first: their CPU time is not this sweep's
     c0 = cpu_seconds()
     start = time.perf_counter()
     outcome = run_sweep(sweep, out, jobs=jobs)
