@@ -363,3 +363,12 @@ def test_bad_metric_writes_nothing(tmp_path):
     with pytest.raises(ConfigError, match="did you mean 'rms_error'"):
         run_sweep(sweep, tmp_path / "out", metric="rms_eror")
     assert not (tmp_path / "out").exists()
+
+
+def test_metric_help_names_every_metric(capsys):
+    from voltage_asmc.metrics import METRICS
+
+    assert main(["sweep", "--help"]) == 0
+    text = capsys.readouterr().out
+    for name in METRICS:
+        assert name in text

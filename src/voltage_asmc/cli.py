@@ -154,7 +154,13 @@ def sweep(
         bool, typer.Option("--keep-timeseries", help="Also save every run to DIR/runs/<id>/.")
     ] = False,
     metric: Annotated[
-        str, typer.Option("--metric", help="Metric of the summary.")
+        str,
+        typer.Option(
+            "--metric",
+            help="Metric of the summary, a metrics.json key: rms_error, rms_error_steady, "
+            "max_abs_error_steady, iae, rms_voltage, max_abs_voltage, saturation_fraction, "
+            "chattering.",
+        ),
     ] = "rms_error_steady",
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""

@@ -385,6 +385,13 @@ def _pool_run(task: Task, parent_pid: int) -> dict[str, Any]:
     return run_one(task)
 
 
+def _cores() -> int:
+    """Usable cores (joblib counts CPU quotas and affinity, unlike os.cpu_count)."""
+    from joblib import cpu_count
+
+    return cpu_count()
+
+
 def _local(tasks: list[Task], jobs: int) -> Iterator[dict]:
     if jobs == 1:
         for task in tasks:
@@ -540,7 +547,7 @@ def _run(
         engine = (
             _dask(tasks, client)
             if client is not None
-            else _local(tasks, max(1, min(jobs or os.cpu_count() or 1, len(tasks))))
+            else _local(tasks, max(1, min(jobs or _cores(), len(tasks))))
         )
         try:
             for res in engine:
