@@ -372,3 +372,29 @@ def test_metric_help_names_every_metric(capsys):
     text = capsys.readouterr().out
     for name in METRICS:
         assert name in text
+
+
+def test_ctrl_c_keeps_the_finished_rows_and_exits_130(tmp_path):
+    """SIGINT to the process group (Ctrl-C): exit code 130, one paragraph, rows kept."""
+    write_base(tmp_path, duration=0.6)
+    sweep = write_sweep(tmp_path, {"grid": {"controller.lambda": list(range(4, 24))}})
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "voltage_asmc.cli", "sweep", str(sweep), "--out", str(out)]
+        + ["--jobs", "1"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        if (out / "sweep.csv").is_file() and (out / "sweep.csv").read_text().count("\n") >= 2:
+            break
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "continue with --resume" in err and "Traceback" not in err
+    rows = read_rows(out)
+    assert 1 <= len(rows) < 20 and all(r["status"] == "ok" for r in rows)

@@ -165,7 +165,7 @@ def sweep(
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
     from .progress import DelayedProgress
-    from .sweep import load_sweep, run_sweep
+    from .sweep import SweepInterrupted, load_sweep, run_sweep
 
     sw = load_sweep(sweep_file)
     where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
@@ -183,8 +183,7 @@ def sweep(
                 progress=bar,
             )
     except KeyboardInterrupt:
-        err.print("interrupted: the finished runs are in sweep.csv; continue with --resume")
-        raise typer.Exit(130) from None
+        raise SweepInterrupted() from None
     table = Table(title=f"{done.metric}: median / worst of the ok runs per group")
     keys = list(done.summary[0].values) if done.summary else []
     for col in ("controller", *keys, "runs", "failed", *done.joints):

@@ -66,6 +66,16 @@ from .robot import Robot
 
 CONTROLLER_TYPE = "controller.type"
 
+
+class SweepInterrupted(VoltageAsmcError):
+    """Ctrl-C during a sweep: the finished runs are kept (exit code 130)."""
+
+    exit_code = 130
+
+    def __init__(self) -> None:
+        super().__init__("interrupted; the finished runs are in sweep.csv, continue with --resume")
+
+
 # ----------------------------------------------------------------- the sweep file
 
 
