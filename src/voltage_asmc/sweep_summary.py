@@ -38,11 +38,11 @@ class GroupStats:
 
     @property
     def median(self) -> np.ndarray:
-        return np.median(self.samples, axis=0) if len(self.samples) else self._nan()
+        return np.nanmedian(self.samples, axis=0) if len(self.samples) else self._nan()
 
     @property
     def worst(self) -> np.ndarray:
-        return np.max(self.samples, axis=0) if len(self.samples) else self._nan()
+        return np.nanmax(self.samples, axis=0) if len(self.samples) else self._nan()
 
     def _nan(self) -> np.ndarray:
         return np.full(self.samples.shape[1], np.nan)
@@ -69,7 +69,7 @@ def summarize(
     for (controller, *vals), members in groups.items():
         ok = [r for r in members if r["status"] == "ok"]
         samples = np.array(
-            [[float(r[f"{metric}_{j}"]) for j in joints] for r in ok], dtype=float
+            [[_number(r.get(f"{metric}_{j}", "")) for j in joints] for r in ok], dtype=float
         ).reshape(len(ok), len(joints))
         stats.append(
             GroupStats(
@@ -81,6 +81,11 @@ def summarize(
             )
         )
     return stats
+
+
+def _number(text: str) -> float:
+    """A metric cell; empty (a joint this run did not have) -> NaN."""
+    return float(text) if text else float("nan")
 
 
 def _fmt(x: float) -> str:
@@ -136,24 +141,23 @@ def markdown(
 
 
 def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str], units):
-    """Box plots of the metric per grid value (x) and controller (colour), one panel per joint."""
-    import matplotlib
+    """Box plots of the metric per grid value (x) and controller (colour), one panel per joint.
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    Drawn on a bare Agg :class:`~matplotlib.figure.Figure`: no pyplot, so the
+    caller's backend and open figures are left alone."""
+    import matplotlib
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     labels = list(dict.fromkeys(", ".join(g.values.values()) or "all runs" for g in stats))
     keys = ", ".join(stats[0].values) if stats else ""
     controllers = list(dict.fromkeys(g.controller for g in stats))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     width = 0.8 / len(controllers) if controllers else 0.8
-    fig, axes = plt.subplots(
-        len(joints),
-        1,
-        sharex=True,
-        squeeze=False,
-        figsize=(max(5.0, 0.55 * len(labels) * max(1, len(controllers)) + 2.0), 2.4 * len(joints)),
+    fig = Figure(
+        figsize=(max(5.0, 0.55 * len(labels) * max(1, len(controllers)) + 2.0), 2.4 * len(joints))
     )
+    axes = fig.subplots(len(joints), 1, sharex=True, squeeze=False)
     values = np.concatenate([g.samples.ravel() for g in stats]) if stats else np.array([])
     values = values[np.isfinite(values)]
     # error metrics of a robustness sweep often span decades
@@ -175,16 +179,20 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
                     rotation=90,
                 )
                 continue
+            column = g.samples[:, j]
             box = ax.boxplot(
-                g.samples[:, j],
+                column[np.isfinite(column)],
                 positions=[x],
                 widths=width * 0.85,
                 patch_artist=True,
                 manage_ticks=False,
+                medianprops={"color": "black"},
             )
             for patch in box["boxes"]:
                 patch.set_facecolor(colours[c % len(colours)])
                 patch.set_alpha(0.6)
+            # the runs themselves, so that a narrow box still shows its controller
+            ax.plot(np.full(column.shape, x), column, ".", ms=3, color=colours[c % len(colours)])
         ax.set_ylabel(f"{joints[j]}\n[{METRICS[metric][0].format(q=units[j])}]")
         if log:
             ax.set_yscale("log")
@@ -193,8 +201,7 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
     bottom.set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 6 else 0)
     bottom.set_xlabel(keys or "all runs")
     handles = [
-        plt.Rectangle((0, 0), 1, 1, facecolor=colours[i % len(colours)], alpha=0.6)
-        for i in range(len(controllers))
+        Patch(facecolor=colours[i % len(colours)], alpha=0.6) for i in range(len(controllers))
     ]
     axes[0, 0].legend(handles, controllers, title="controller", fontsize=8, loc="best")
     axes[0, 0].set_title(f"{metric} of the ok runs")
@@ -202,11 +209,10 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
     fd, tmp = tempfile.mkstemp(prefix=".summary.", suffix=".png", dir=path.parent)
     os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110)
+        fig.savefig(tmp, dpi=110, format="png")
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
-        plt.close(fig)
         Path(tmp).unlink(missing_ok=True)
 
 
