@@ -15,8 +15,10 @@ A sweep file (YAML) names a base config and the values to vary::
       trajectory.amplitude: {choice: [0.4, 0.6]}
 
 Keys are dotted config keys, applied to the base with
-:func:`~voltage_asmc.config.apply_overrides` (as ``--set`` does). Run ``i`` is
-grid point ``i // samples``, sample ``i % samples``.
+:func:`~voltage_asmc.config.apply_overrides` (as ``--set`` does), except that a
+run with another ``controller.type`` than the base gets that controller's own
+gains (:func:`run_data`). Run ``i`` is grid point ``i // samples``, sample
+``i % samples``.
 
 Reproducibility: every random value is drawn up front, in the parent, from one
 ``numpy.random.Generator(PCG64(seed))``, key by key in sorted key order, all
