@@ -386,6 +386,9 @@ def test_ctrl_c_keeps_the_finished_rows_and_exits_130(tmp_path):
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        # a test runner started in the background ignores SIGINT, and children inherit
+        # that; a terminal user's sweep has the default handler
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and proc.poll() is None:
