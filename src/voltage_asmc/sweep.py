@@ -22,8 +22,9 @@ gains (:func:`run_data`). Run ``i`` is grid point ``i // samples``, sample
 
 Reproducibility: every random value is drawn up front, in the parent, from one
 ``numpy.random.Generator(PCG64(seed))``, key by key in sorted key order, all
-samples of a key in one call. The samples therefore depend only on the seed and
-the ``random:`` section (not on the YAML key order, the machine or the workers).
+samples of a key in one call (:mod:`voltage_asmc.sweep_spec`, which reads and
+checks the sweep file). The samples therefore depend only on the seed and the
+``random:`` section (not on the YAML key order, the machine or the workers).
 
 Engine: joblib process workers (``jobs``, default all cores) or a Dask
 distributed cluster (``scheduler``). A worker receives the base config as plain
@@ -37,8 +38,6 @@ from __future__ import annotations
 
 import copy
 import difflib
-import hashlib
-import itertools
 import json
 import os
 import threading
@@ -46,27 +45,29 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
-import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .atomic import atomic_write_text
-from .config import (
-    _DISTURBANCES,
-    Config,
-    _read_yaml,
-    apply_overrides,
-    config_from_dict,
-    format_validation_error,
-    unknown_key_message,
-)
+from .config import Config, apply_overrides, config_from_dict
 from .errors import ConfigError, VoltageAsmcError
 from .metrics import METRICS
 from .robot import Robot
+from .sweep_spec import CONTROLLER_TYPE, Distribution, Run, Sweep, draw_samples, load_sweep
 
-CONTROLLER_TYPE = "controller.type"
+__all__ = [
+    "Distribution",
+    "Run",
+    "Sweep",
+    "SweepInterrupted",
+    "SweepOutcome",
+    "draw_samples",
+    "load_sweep",
+    "run_data",
+    "run_one",
+    "run_sweep",
+]
 
 
 class SweepInterrupted(VoltageAsmcError):
@@ -76,203 +77,6 @@ class SweepInterrupted(VoltageAsmcError):
 
     def __init__(self) -> None:
         super().__init__("interrupted; the finished runs are in sweep.csv, continue with --resume")
-
-
-# ----------------------------------------------------------------- the sweep file
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class Distribution(_Strict):
-    """One random key: exactly one of ``uniform: [lo, hi]``, ``normal: [mean, std]``,
-    ``choice: [v1, v2, ...]``; ``size: k`` draws a list of k values (e.g. one per joint)."""
-
-    uniform: tuple[float, float] | None = None
-    normal: tuple[float, Annotated[float, Field(ge=0)]] | None = None
-    choice: Annotated[list[Any], Field(min_length=1)] | None = None
-    size: Annotated[int, Field(ge=1)] | None = None
-
-    @model_validator(mode="after")
-    def _one_kind(self) -> Distribution:
-        kinds = [k for k in ("uniform", "normal", "choice") if getattr(self, k) is not None]
-        if len(kinds) != 1:
-            raise ValueError(
-                "give exactly one of 'uniform: [lo, hi]', 'normal: [mean, std]', "
-                f"'choice: [values]' (got {', '.join(kinds) or 'none'})"
-            )
-        if self.uniform is not None and self.uniform[0] > self.uniform[1]:
-            raise ValueError(f"uniform: [lo, hi] needs lo <= hi, got {list(self.uniform)}")
-        return self
-
-    def draw(self, rng: np.random.Generator, samples: int) -> list[Any]:
-        """``samples`` values (each a list if ``size`` is given), in one generator call."""
-        shape = (samples,) if self.size is None else (samples, self.size)
-        if self.uniform is not None:
-            return rng.uniform(self.uniform[0], self.uniform[1], shape).tolist()
-        if self.normal is not None:
-            return rng.normal(self.normal[0], self.normal[1], shape).tolist()
-        # index the original list so that strings, ints and lists keep their type
-        idx = rng.integers(0, len(self.choice), shape).tolist()
-        return [self.choice[i] if self.size is None else [self.choice[j] for j in i] for i in idx]
-
-
-class RandomSpec(BaseModel):
-    """``random:``: ``samples``, ``seed`` and dotted keys -> a :class:`Distribution`
-    each (the extra keys, validated by :meth:`distributions`)."""
-
-    model_config = ConfigDict(extra="allow")
-    samples: Annotated[int, Field(ge=1)]
-    seed: Annotated[int, Field(ge=0)]
-
-    def distributions(self, file: Path | None = None) -> dict[str, Distribution]:
-        """Dotted key -> validated distribution (raises ConfigError naming the key)."""
-        out = {}
-        for key, raw in (self.model_extra or {}).items():
-            try:
-                out[key] = Distribution.model_validate(raw)
-            except ValidationError as exc:
-                sub, reason = format_validation_error(exc, Distribution, prefix=f"random.{key}")
-                raise ConfigError(reason, sub, file) from None
-        return out
-
-
-class SweepSpec(_Strict):
-    base: str
-    out: str | None = None
-    grid: dict[str, Annotated[list[Any], Field(min_length=1)]] = Field(default_factory=dict)
-    random: RandomSpec | None = None
-
-
-def _section_keys() -> dict[str, list[str] | None]:
-    """Config section -> the keys a sweep may set in it (for typo messages)."""
-    from .controllers import REGISTRY
-
-    out: dict[str, list[str]] = {}
-    for name, f in Config.model_fields.items():
-        if name == "source":
-            continue
-        if name == "controller":
-            keys = {"type"}
-            for cls in REGISTRY.values():
-                keys |= {fi.alias or n for n, fi in cls.Params.model_fields.items()}
-        elif name == "disturbance":
-            keys = {n for m in _DISTURBANCES for n in m.model_fields}
-        elif isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel):
-            keys = set(f.annotation.model_fields)
-        else:  # a free mapping: its keys are checked by the config itself
-            keys = None
-        out[name] = None if keys is None else sorted(keys)
-    return out
-
-
-def _check_key(key: str, where: str, file: Path) -> None:
-    """A swept key must name a config section and one of its keys (deeper parts, as in
-    ``robot.locked.joint4``, are left to the config's own validation)."""
-    sections = _section_keys()
-    parts = key.split(".")
-    if any(not p for p in parts):
-        raise ConfigError(f"'{key}' is not a dotted config key", f"{where}.{key}", file)
-    if parts[0] not in sections:
-        raise ConfigError(unknown_key_message(parts[0], list(sections)), f"{where}.{key}", file)
-    allowed = sections[parts[0]]
-    if len(parts) > 1 and allowed is not None and parts[1] not in allowed:
-        raise ConfigError(
-            unknown_key_message(parts[1], allowed) + f" (in section '{parts[0]}')",
-            f"{where}.{key}",
-            file,
-        )
-
-
-@dataclass(frozen=True)
-class Run:
-    """One run: its index in the sweep and the values it sets (dotted key -> value)."""
-
-    run_id: int
-    values: dict[str, Any]
-
-
-@dataclass
-class Sweep:
-    """A loaded sweep: the spec, the base config as data, and every run in order."""
-
-    file: Path
-    spec: SweepSpec
-    base: Path
-    base_data: dict
-    keys: list[str]  # swept keys: grid keys as written, then random keys sorted
-    runs: list[Run]
-    distributions: dict[str, Distribution] = field(default_factory=dict)
-
-    @property
-    def grid_keys(self) -> list[str]:
-        return list(self.spec.grid)
-
-    def default_out(self) -> Path:
-        if self.spec.out is not None:
-            p = Path(self.spec.out).expanduser()
-            return (p if p.is_absolute() else self.file.parent / p).resolve()
-        return Path("results", self.file.stem).resolve()
-
-    def identity(self) -> dict[str, Any]:
-        """What makes two sweeps the same (stored as DIR/sweep.yaml, checked on resume)."""
-        return {
-            "base": str(self.base),
-            "base_sha256": hashlib.sha256(self.base.read_bytes()).hexdigest(),
-            "spec": self.spec.model_dump(mode="json", exclude_none=True),
-            "runs": len(self.runs),
-        }
-
-
-def draw_samples(
-    distributions: dict[str, Distribution], samples: int, seed: int
-) -> list[dict[str, Any]]:
-    """``samples`` dicts of drawn values, from Generator(PCG64(seed)), keys sorted."""
-    rng = np.random.Generator(np.random.PCG64(seed))
-    columns = {key: distributions[key].draw(rng, samples) for key in sorted(distributions)}
-    return [{k: col[i] for k, col in columns.items()} for i in range(samples)]
-
-
-def load_sweep(path: str | Path) -> Sweep:
-    """Read and check a sweep file and expand it into runs.
-
-    Raises:
-        ConfigError: malformed YAML, unknown key, bad distribution, missing base
-            (naming the sweep file and the field).
-    """
-    file = Path(path).resolve()
-    data = _read_yaml(file)
-    try:
-        spec = SweepSpec.model_validate(data)
-    except ValidationError as exc:
-        where, reason = format_validation_error(exc, SweepSpec)
-        raise ConfigError(reason, where, file) from None
-    random = spec.random
-    dists = random.distributions(file) if random is not None else {}
-    if not spec.grid and not dists:
-        raise ConfigError("nothing to sweep: give 'grid:' keys or 'random:' keys", None, file)
-    for key in spec.grid:
-        _check_key(key, "grid", file)
-    for key in dists:
-        _check_key(key, "random", file)
-        if key in spec.grid:
-            raise ConfigError("a key is either in 'grid:' or in 'random:', not both", key, file)
-    base = Path(spec.base).expanduser()
-    base = (base if base.is_absolute() else file.parent / base).resolve()
-    if not base.is_file():
-        raise ConfigError(f"base config not found ({base})", "base", file)
-    base_data = _read_yaml(base)
-    keys = list(spec.grid) + sorted(dists)
-    points = [
-        dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
-    ]
-    samples = draw_samples(dists, random.samples, random.seed) if random is not None else [{}]
-    runs = [
-        Run(i, {**point, **sample})
-        for i, (point, sample) in enumerate(itertools.product(points, samples))
-    ]
-    return Sweep(file, spec, base, base_data, keys, runs, dists)
 
 
 # ----------------------------------------------------------------- one run (in a worker)

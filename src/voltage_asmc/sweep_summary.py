@@ -19,11 +19,10 @@ import numpy as np
 
 from .atomic import atomic_write_text
 from .metrics import METRICS
+from .sweep_spec import CONTROLLER_TYPE as CONTROLLER_KEY
 
 if TYPE_CHECKING:
-    from .sweep import Sweep
-
-CONTROLLER_KEY = "controller.type"
+    from .sweep_spec import Sweep
 
 
 @dataclass
