@@ -4,12 +4,13 @@
 #
 # - plant.mass_scale: +-20 % per link (mass and rotational inertia of the body each
 #   joint moves, as a denser or lighter link; see voltage_asmc.perturbation);
-# - motor constants R, L, Km, Jm, Bm of eqs. (2)-(3): +-10 % of configs/scara.yaml's
-#   values, drawn per joint (size: 3). The gear ratio r and U_max are not perturbed.
+# - motor constants R, L, Km, Jm, Bm of eqs. (2)-(3): +-10 % of the base config's
+#   values (relative: true), drawn per joint (size: 3). The gear ratio r and U_max
+#   are not perturbed.
 #
 # Draws: numpy Generator(PCG64(seed)), keys in sorted order, all 100 samples of a key
-# at once; the same seed gives the same plants on any machine and any number of
-# workers. 2 controllers x 100 samples = 200 runs of 28 s.
+# at once; the same seed gives the same plants for any number of workers. The drawn
+# values are columns of sweep.csv. 2 controllers x 100 samples = 200 runs of 28 s.
 #
 #   voltage-asmc sweep configs/montecarlo-scara.yaml --metric rms_error_steady
 base: scara.yaml
@@ -20,8 +21,8 @@ random:
   samples: 100
   seed: 20240521
   plant.mass_scale: {uniform: [0.8, 1.2], size: 3}
-  motors.R:  {uniform: [1.134, 1.386], size: 3}       # 1.26 ohm +-10 %
-  motors.L:  {uniform: [0.0009, 0.0011], size: 3}     # 1 mH +-10 %
-  motors.Km: {uniform: [0.234, 0.286], size: 3}       # 0.26 N m/A +-10 %
-  motors.Jm: {uniform: [0.00018, 0.00022], size: 3}   # 2e-4 kg m^2 +-10 %
-  motors.Bm: {uniform: [0.0009, 0.0011], size: 3}     # 1e-3 N m s/rad +-10 %
+  motors.R:  {uniform: [0.9, 1.1], size: 3, relative: true}
+  motors.L:  {uniform: [0.9, 1.1], size: 3, relative: true}
+  motors.Km: {uniform: [0.9, 1.1], size: 3, relative: true}
+  motors.Jm: {uniform: [0.9, 1.1], size: 3, relative: true}
+  motors.Bm: {uniform: [0.9, 1.1], size: 3, relative: true}

@@ -401,3 +401,33 @@ def test_ctrl_c_keeps_the_finished_rows_and_exits_130(tmp_path):
     assert "continue with --resume" in err and "Traceback" not in err
     rows = read_rows(out)
     assert 1 <= len(rows) < 20 and all(r["status"] == "ok" for r in rows)
+
+
+def test_relative_draws_scale_the_base_value(tmp_path):
+    """relative: true -> value = base value x draw (scalar base broadcast over size,
+    per-joint base elementwise); the draws themselves are the documented stream."""
+    base = write_base(tmp_path)
+    data = yaml.safe_load(base.read_text())
+    data["motors"]["Km"] = [0.2, 0.3, 0.4]
+    base.write_text(yaml.safe_dump(data))
+    factor = {"uniform": [0.9, 1.1], "size": 3, "relative": True}
+    spec = {"random": {"samples": 5, "seed": 3, "motors.Km": factor, "motors.R": factor}}
+    runs = load_sweep(write_sweep(tmp_path, spec)).runs
+    rng = np.random.Generator(np.random.PCG64(3))
+    km, r = rng.uniform(0.9, 1.1, (5, 3)), rng.uniform(0.9, 1.1, (5, 3))  # sorted keys
+    np.testing.assert_allclose([x.values["motors.Km"] for x in runs], km * [0.2, 0.3, 0.4])
+    np.testing.assert_allclose([x.values["motors.R"] for x in runs], r * 1.26)
+
+
+@pytest.mark.parametrize(
+    ("dist", "words"),
+    [
+        ({"initial.q": {"uniform": [0.9, 1.1], "size": 2, "relative": True}}, "size 2"),
+        ({"disturbance.period": {"uniform": [0.9, 1.1], "relative": True}}, "needs a value"),
+    ],
+)
+def test_relative_draws_need_a_fitting_base_value(tmp_path, dist, words):
+    write_base(tmp_path)
+    with pytest.raises(ConfigError, match=words) as info:
+        load_sweep(write_sweep(tmp_path, {"random": {"samples": 2, "seed": 0, **dist}}))
+    assert info.value.field == f"random.{next(iter(dist))}"

@@ -12,6 +12,7 @@ A sweep file (YAML) names a base config and the values to vary::
       seed: 1
       plant.mass_scale: {uniform: [0.8, 1.2], size: 3}   # size: a list of 3 draws
       motors.Km: {normal: [0.26, 0.013]}
+      motors.R: {uniform: [0.9, 1.1], size: 3, relative: true}  # x the base's value
       trajectory.amplitude: {choice: [0.4, 0.6]}
 
 Keys are dotted config keys, applied to the base with

@@ -23,6 +23,7 @@ from .config import (
     _DISTURBANCES,
     Config,
     _read_yaml,
+    config_from_dict,
     format_validation_error,
     unknown_key_message,
 )
@@ -37,12 +38,15 @@ class _Strict(BaseModel):
 
 class Distribution(_Strict):
     """One random key: exactly one of ``uniform: [lo, hi]``, ``normal: [mean, std]``,
-    ``choice: [v1, v2, ...]``; ``size: k`` draws a list of k values (e.g. one per joint)."""
+    ``choice: [v1, v2, ...]``; ``size: k`` draws a list of k values (e.g. one per joint);
+    ``relative: true`` makes the draw a factor on the base config's value (a scalar
+    or per-joint list), e.g. ``{uniform: [0.9, 1.1], relative: true}`` for +-10 %."""
 
     uniform: tuple[float, float] | None = None
     normal: tuple[float, Annotated[float, Field(ge=0)]] | None = None
     choice: Annotated[list[Any], Field(min_length=1)] | None = None
     size: Annotated[int, Field(ge=1)] | None = None
+    relative: bool = False
 
     @model_validator(mode="after")
     def _one_kind(self) -> Distribution:
@@ -184,6 +188,44 @@ def draw_samples(
     return [{k: col[i] for k, col in columns.items()} for i in range(samples)]
 
 
+def _base_values(base_data: dict, base: Path, keys: list[str], file: Path) -> dict[str, Any]:
+    """The base config's resolved value of each dotted key (defaults included)."""
+    resolved = config_from_dict(base_data, base).to_dict()
+    out = {}
+    for key in keys:
+        node: Any = resolved
+        for part in key.split("."):
+            node = node.get(part) if isinstance(node, dict) else None
+        if node is None:  # not in this section, or an optional value left unset
+            raise ConfigError(
+                f"relative: true needs a value of '{key}' in the base config {base}",
+                f"random.{key}",
+                file,
+            )
+        out[key] = node
+    return out
+
+
+def _times(nominal: Any, factor: Any, key: str, file: Path) -> Any:
+    """nominal x factor, elementwise for per-joint lists (a scalar broadcasts)."""
+    try:
+        a, b = np.asarray(nominal, dtype=float), np.asarray(factor, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError(
+            f"relative: true needs numbers, got base value {nominal!r} and factor {factor!r}",
+            f"random.{key}",
+            file,
+        ) from None
+    if a.ndim > 1 or b.ndim > 1 or (a.ndim == b.ndim == 1 and a.shape != b.shape):
+        raise ConfigError(
+            f"relative: true with size {b.size} does not fit the base value {nominal!r} "
+            f"(give a scalar there, or size equal to its length)",
+            f"random.{key}",
+            file,
+        )
+    return (a * b).tolist()
+
+
 def load_sweep(path: str | Path) -> Sweep:
     """Read and check a sweep file and expand it into runs.
 
@@ -218,6 +260,12 @@ def load_sweep(path: str | Path) -> Sweep:
         dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
     ]
     samples = draw_samples(dists, random.samples, random.seed) if random is not None else [{}]
+    relative = sorted(k for k, d in dists.items() if d.relative)
+    if relative:
+        nominal = _base_values(base_data, base, relative, file)
+        for sample in samples:
+            for key in relative:
+                sample[key] = _times(nominal[key], sample[key], key, file)
     runs = [
         Run(i, {**point, **sample})
         for i, (point, sample) in enumerate(itertools.product(points, samples))
