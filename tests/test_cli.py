@@ -162,3 +162,8 @@ def test_robots_lists_arms(capsys):
     code, stdout, _ = run(["robots"], capsys)
     assert code == 0 and "ur5" in stdout and "panda" in stdout
     assert "solo12" not in stdout  # a quadruped is not an arm
+
+
+def test_unknown_option_is_a_usage_error(scara_config, capsys):
+    code, _, stderr = run(["simulate", str(scara_config), "--bogus"], capsys)
+    assert code == 2 and "--bogus" in stderr and "Traceback" not in stderr
