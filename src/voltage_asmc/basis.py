@@ -32,11 +32,12 @@ def legendre(x: float, m: int, out: np.ndarray | None = None) -> np.ndarray:
     """zeta_0(x) .. zeta_m(x) by Bonnet's recurrence, eq. (14):
     (i + 1) zeta_{i+1} = (2i + 1) x zeta_i - i zeta_{i-1}, zeta_0 = 1, zeta_1 = x."""
     z = np.empty(m + 1) if out is None else out
-    z[0] = 1.0
-    if m >= 1:
-        z[1] = x
+    # Python floats: for m ~ 4 this is several times faster than element writes.
+    x = float(x)
+    vals = [1.0, x]
     for i in range(1, m):
-        z[i + 1] = ((2 * i + 1) * x * z[i] - i * z[i - 1]) / (i + 1)
+        vals.append(((2 * i + 1) * x * vals[i] - i * vals[i - 1]) / (i + 1))
+    z[:] = vals[: m + 1]
     return z
 
 

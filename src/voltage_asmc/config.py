@@ -131,6 +131,9 @@ class SimulationConfig(_Section):
     control_period: Positive = 1e-3  # Ts [s]
     step: Positive = 5e-4  # RK4 step [s], <= control_period, divides it
     max_speed: Positive = 1e3  # divergence guard on |q_dot| [rad/s or m/s]
+    # keep every k-th control sample in the log (and the last one): bounds memory on long
+    # runs; metrics are computed from the kept samples
+    log_every: int = Field(1, ge=1)
 
     @model_validator(mode="after")
     def _step_divides_period(self) -> SimulationConfig:

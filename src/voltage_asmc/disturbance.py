@@ -3,9 +3,16 @@
 The paper's Fig. 3 shows "a pulse signal" without numbers; the project's
 default is a 2 V rectangular pulse on every motor from t = 10 s to t = 12 s.
 Every class maps time(s) t [s] to d of shape (n,) (scalar t) or (N, n).
+
+For the simulation loop every class also offers :meth:`Disturbance.evaluate_into`
+(d at a scalar t written into a given array, no allocation where it matters)
+and :meth:`Disturbance.constant_until` (how long d stays at its value), so that
+a piecewise-constant d is evaluated only where it jumps, not at every RK4 stage.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -21,6 +28,20 @@ class Disturbance:
 
     def __call__(self, t) -> np.ndarray:
         return np.zeros(np.shape(t) + (self.n,))
+
+    def evaluate_into(self, t: float, out: np.ndarray) -> np.ndarray:
+        """d(t) [V] for a scalar t [s], written into ``out`` (shape (n,)); returns ``out``."""
+        out[...] = self(t)
+        return out
+
+    def constant_until(self, t: float) -> float:
+        """A time T [s] > t such that d(t') == d(t) for every t <= t' < T, or t itself
+        if no such promise can be made (d may change right away: evaluate it every time).
+
+        The zero disturbance never changes (T = inf). Subclasses with jumps return
+        their next jump minus a margin far above rounding (see :func:`_before`).
+        """
+        return math.inf if type(self) is Disturbance else t
 
 
 class Pulse(Disturbance):
@@ -38,6 +59,19 @@ class Pulse(Disturbance):
         on = (tau >= 0) & (tau < self.width)
         return np.where(on, self.amplitude, 0.0)
 
+    def constant_until(self, t: float) -> float:
+        tau = t - self.start
+        if self.period is None:
+            edges = np.where(tau < 0, self.start, self.start + self.width)
+            edges = np.where(tau >= self.width, math.inf, edges)
+        else:
+            phase = np.mod(np.maximum(tau, 0.0), self.period)
+            to_edge = np.where(phase < self.width, self.width - phase, self.period - phase)
+            # a pulse at least as wide as its period is on for good once started
+            to_edge = np.where(self.width >= self.period, math.inf, to_edge)
+            edges = np.where(tau < 0, self.start, t + to_edge)
+        return _before(float(np.min(edges)))
+
 
 class Step(Disturbance):
     """amplitude for t >= start."""
@@ -49,6 +83,10 @@ class Step(Disturbance):
     def __call__(self, t) -> np.ndarray:
         return np.where(np.subtract.outer(t, self.start) >= 0, self.amplitude, 0.0)
 
+    def constant_until(self, t: float) -> float:
+        ahead = self.start[self.start > t]
+        return _before(float(ahead.min())) if ahead.size else math.inf
+
 
 class Sine(Disturbance):
     """offset + amplitude sin(2 pi f (t - start) + phase) for t >= start."""
@@ -57,11 +95,32 @@ class Sine(Disturbance):
         self.amplitude, self.frequency, self.phase = amplitude, frequency, phase
         self.offset, self.start = offset, start
         super().__init__(len(amplitude))
+        self._w = 2 * np.pi * self.frequency
+        self._tau, self._on = np.empty(self.n), np.empty(self.n)
 
     def __call__(self, t) -> np.ndarray:
         tau = np.subtract.outer(t, self.start)
         value = self.offset + self.amplitude * np.sin(2 * np.pi * self.frequency * tau + self.phase)
         return np.where(tau >= 0, value, 0.0)
+
+    def evaluate_into(self, t: float, out: np.ndarray) -> np.ndarray:
+        # The same operations as __call__ in the same order (bitwise equal), into
+        # preallocated buffers: the sine changes at every RK4 stage.
+        tau = np.subtract(t, self.start, out=self._tau)
+        np.greater_equal(tau, 0.0, out=self._on)
+        np.multiply(self._w, tau, out=out)
+        out += self.phase
+        np.sin(out, out=out)
+        out *= self.amplitude
+        out += self.offset
+        out *= self._on  # np.where(tau >= 0, value, 0) for finite values
+        return out
+
+
+def _before(edge: float) -> float:
+    """``edge`` minus a margin (1e-9 relative, at least 1e-9 s): times that close to a jump
+    are evaluated directly, so rounding in ``t - start < width`` can never be misjudged."""
+    return edge - 1e-9 * max(1.0, abs(edge))
 
 
 def make_disturbance(cfg, n: int, file=None) -> Disturbance:

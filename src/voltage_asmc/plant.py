@@ -6,7 +6,11 @@
   uncertainty for controller tests. State x = [q, q_dot].
 
 A plant maps (t, x, U_sat, d) to x_dot. Positions and velocities are the
-first two blocks of x for every plant.
+first two blocks of x for every plant. :meth:`Plant.derivative` returns a new
+array; :meth:`Plant.derivative_into` writes into a given one (the simulator's
+path), and :meth:`Plant.rk4_stepper` returns the in-place RK4 integrator the
+simulator uses (the generic :class:`~voltage_asmc.integrators.RK4` unless a plant
+has a faster one).
 """
 
 from __future__ import annotations
@@ -16,6 +20,7 @@ from abc import ABC, abstractmethod
 import numpy as np
 import pinocchio as pin
 
+from .integrators import RK4, SemiLinearRK4
 from .motor import Motors
 from .robot import Robot
 
@@ -44,9 +49,23 @@ class Plant(ABC):
     def derivative(self, t: float, x: np.ndarray, U: np.ndarray, d: np.ndarray) -> np.ndarray:
         """x_dot for the applied (saturated) voltage U [V] and disturbance d [V]."""
 
+    def derivative_into(
+        self, t: float, x: np.ndarray, U: np.ndarray, d: np.ndarray, out: np.ndarray
+    ) -> np.ndarray:
+        """:meth:`derivative` written into ``out`` (shape (state_size,)); returns ``out``.
+
+        Override it to avoid allocating; this fallback copies :meth:`derivative`.
+        """
+        out[:] = self.derivative(t, x, U, d)
+        return out
+
     def acceleration(self, t: float, x: np.ndarray, U: np.ndarray, d: np.ndarray) -> np.ndarray:
         """q_ddot at state x (the 'measured acceleration' signal)."""
         return self.derivative(t, x, U, d)[self.n : 2 * self.n]
+
+    def rk4_stepper(self, x0: np.ndarray, h: float, disturbance):
+        """An in-place RK4 integrator of this plant from x0 with step h [s] (see integrators)."""
+        return RK4(self, x0, h, disturbance)
 
 
 class ElectricRobot(Plant):
@@ -73,14 +92,50 @@ class ElectricRobot(Plant):
         self._b = motors.joint_damping
         self._R = motors.R
         self._invL = 1.0 / motors.L
+        self.A, self.B, self.T = self._linear_parts()
+        self._tau = np.empty(self.n)
+
+    def _linear_parts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The linear terms of eqs. (1)-(3) as matrices, x = [q, q_dot, Ia]:
+
+        x_dot = A x + B (U - d) + [0; q_ddot; 0],  tau = T x, with per joint i
+        q_dot' = q_dot (identity), Ia_dot = (-Km/r q_dot - R Ia) / L + (U - d) / L,
+        tau = Km/r Ia - Bm/r^2 q_dot (the q_ddot rows of A are zero: ABA's part).
+        """
+        n = self.n
+        i = np.arange(n)
+        q, v, ia = i, n + i, 2 * n + i
+        A = np.zeros((3 * n, 3 * n))
+        A[q, v] = 1.0
+        A[ia, v] = -self._kt * self._invL
+        A[ia, ia] = -self._R * self._invL
+        B = np.zeros((3 * n, n))
+        B[ia, i] = self._invL
+        T = np.zeros((n, 3 * n))
+        T[i, v] = -self._b
+        T[i, ia] = self._kt
+        return A, B, T
 
     def derivative(self, t, x, U, d):
+        return self.derivative_into(t, x, U, d, np.empty(3 * self.n))
+
+    def derivative_into(self, t, x, U, d, out):
         n = self.n
-        q, v, Ia = x[:n], x[n : 2 * n], x[2 * n :]
-        tau = self._kt * Ia - self._b * v
-        a = pin.aba(self.model, self.data, self.robot.pin_q(q), v, tau)
-        Ia_dot = (U - self._R * Ia - self._kt * v - d) * self._invL
-        return np.concatenate((v, a, Ia_dot))
+        np.dot(self.T, x, out=self._tau)
+        a = pin.aba(self.model, self.data, self.robot.pin_q(x[:n]), x[n : 2 * n], self._tau)
+        np.dot(self.A, x, out=out)
+        out[n : 2 * n] = a
+        out[2 * n :] += (U - d) * self._invL
+        return out
+
+    def rk4_stepper(self, x0: np.ndarray, h: float, disturbance):
+        """The fused :class:`~voltage_asmc.integrators.SemiLinearRK4` (one ABA call and two
+        small matrix-vector products per stage); the generic RK4 for continuous joints,
+        whose Pinocchio configuration (cos, sin) is not a view of q."""
+        if self.robot.has_continuous:
+            return super().rk4_stepper(x0, h, disturbance)
+        aba = (pin.aba, self.model, self.data)
+        return SemiLinearRK4(self.A, self.B, self.T, self.n, aba, x0, h, disturbance)
 
     def energy(self, x: np.ndarray) -> float:
         """Stored energy [J]: 1/2 q_dot^T (D + Jm/r^2) q_dot + potential + sum 1/2 L Ia^2."""
@@ -101,3 +156,9 @@ class DoubleIntegrator(Plant):
     def derivative(self, t, x, U, d):
         n = self.n
         return np.concatenate((x[n:], U - d))
+
+    def derivative_into(self, t, x, U, d, out):
+        n = self.n
+        out[:n] = x[n:]
+        np.subtract(U, d, out=out[n:])
+        return out

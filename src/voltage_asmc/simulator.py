@@ -5,7 +5,13 @@ measured q, q_dot (and the plant's acceleration if it asks for it) and the
 reference sample, and returns U_cmd; the applied U = clip(U_cmd, +-U_max) is
 held while the plant is integrated from t_k to t_{k+1} by ``Ts / step``
 fixed RK4 steps, the disturbance d(t) being evaluated at every stage. Every
-sample is logged into arrays preallocated from N.
+``simulation.log_every``-th sample (and the last) is logged into arrays
+preallocated from N; nothing else survives a step.
+
+The plant is advanced in place by its ``rk4_stepper`` (for the ElectricRobot a
+fused RK4 with one ABA call and two small matrix-vector products per stage);
+the controller is evaluated once per control period; time-only signals (the
+reference, the logged d) are evaluated vectorised.
 """
 
 from __future__ import annotations
@@ -20,7 +26,6 @@ from .config import Config, per_joint
 from .controllers import Controller, ControllerContext, Reference, make_controller
 from .disturbance import Disturbance, make_disturbance
 from .errors import ConfigError, SimulationError
-from .integrators import rk4_step
 from .metrics import compute_metrics
 from .motor import Motors
 from .plant import ElectricRobot, Plant
@@ -103,8 +108,11 @@ def run_loop(
     max_speed: float = 1e3,
     joint_names: list[str] | None = None,
     progress: Progress | None = None,
+    log_every: int = 1,
 ) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
     """Run the sampled closed loop on any :class:`Plant`.
+
+    The control samples k = 0, log_every, 2 log_every, ... and the last one are logged.
 
     Returns (t, signals, rk4_steps); signals has q, q_dot, the plant's extra
     states, q_d, q_d_dot, q_d_ddot, U_cmd, U, d and the controller's logged states.
@@ -114,72 +122,87 @@ def run_loop(
     N = int(np.floor(duration / control_period + 1e-9))
     sub = int(round(control_period / step))
     h = control_period / sub
-    rows = N + 1
-    t_log = np.arange(rows) * control_period
+    every_k = max(1, int(log_every))
+    logged = np.arange(0, N + 1, every_k)
+    if logged[-1] != N:
+        logged = np.append(logged, N)
+    rows = len(logged)
+    t_log = logged * control_period
 
-    log: dict[str, np.ndarray] = {"q": np.empty((rows, n)), "q_dot": np.empty((rows, n))}
-    for name in plant.extra:
-        log[name] = np.empty((rows, n))
-    for name in ("q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d"):
-        log[name] = np.empty((rows, n))
+    # The log is preallocated from the number of kept samples; the plant state is
+    # logged as one row per sample and split into q, q_dot, extra... at the end.
+    state_log = np.empty((rows, plant.state_size))
+    U_cmd_log, U_log = np.empty((rows, n)), np.empty((rows, n))
     ctrl_log: dict[str, np.ndarray] = {}
+    reserved = {"q", "q_dot", *plant.extra, "q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d"}
 
+    stepper = plant.rk4_stepper(np.asarray(x0, dtype=float), h, disturbance)
+    x = stepper.x  # live view of the state, advanced in place
     U = np.zeros(n)
-    x = x0.astype(float).copy()
-    every = max(1, rows // 200)
+    U_hi = np.asarray(U_max, dtype=float)
+    U_lo = -U_hi
+    speed2 = max_speed**2
+    report = max(1, (N + 1) // 200)
+    needs_acc = controller.needs_acceleration
+    # The reference is a function of time only: evaluated in vectorised blocks.
+    block = 1024
+    ref_block = trajectory(np.arange(0, min(block, N + 1)) * control_period)
 
-    # Stage times are taken 1e-9 h inside the step: a jump of d on a step
-    # boundary (a pulse edge) is then seen from the correct side despite
-    # rounding in t; for smooth d the shift is far below RK4's own error.
-    nudge = 1e-9 * h
-
-    def f(t, xx):
-        return plant.derivative(t, xx, U, disturbance(t))
-
-    steps = 0
-    for k in range(rows):
-        t = t_log[k]
-        q, v = x[:n], x[n : 2 * n]
-        qd = trajectory(t)
-        ref = Reference(*qd)
-        acc = plant.acceleration(t, x, U, disturbance(t)) if controller.needs_acceleration else None
-        U_cmd = np.asarray(controller.compute(t, q.copy(), v.copy(), ref, acc), dtype=float)
+    r = 0  # next log row
+    next_logged = logged[0]
+    for k in range(N + 1):
+        t = k * control_period
+        j = k % block
+        if j == 0 and k:
+            ref_block = trajectory(np.arange(k, min(k + block, N + 1)) * control_period)
+        ref = Reference(ref_block[0][j], ref_block[1][j], ref_block[2][j], ref_block[3][j])
+        qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
+        acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
+        U_cmd = np.asarray(controller.compute(t, qv[:n], qv[n:], ref, acc), dtype=float)
         if U_cmd.shape != (n,):
             raise SimulationError(
                 f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
                 t,
             )
-        np.clip(U_cmd, -U_max, U_max, out=U)
+        np.minimum(U_cmd, U_hi, out=U)  # |U| <= U_max (np.clip, without its overhead)
+        np.maximum(U, U_lo, out=U)
 
-        log["q"][k] = q
-        log["q_dot"][k] = v
-        for i, name in enumerate(plant.extra):
-            log[name][k] = x[(2 + i) * n : (3 + i) * n]
-        log["q_d"][k], log["q_d_dot"][k], log["q_d_ddot"][k] = qd[0], qd[1], qd[2]
-        log["U_cmd"][k] = U_cmd
-        log["U"][k] = U
-        log["d"][k] = disturbance(t)
-        for name, val in controller.log_values().items():
-            if name not in ctrl_log:
-                if name in log:
-                    raise SimulationError(
-                        f"controller state '{name}' clashes with a plant signal", t
-                    )
-                ctrl_log[name] = np.empty((rows, *np.shape(val)))
-            ctrl_log[name][k] = val
+        if k == next_logged:
+            state_log[r] = x
+            U_cmd_log[r] = U_cmd
+            U_log[r] = U
+            for name, val in controller.log_values().items():
+                if name not in ctrl_log:
+                    if name in reserved:
+                        raise SimulationError(
+                            f"controller state '{name}' clashes with a plant signal", t
+                        )
+                    ctrl_log[name] = np.empty((rows, *np.shape(val)))
+                ctrl_log[name][r] = val
+            r += 1
+            next_logged = logged[r] if r < rows else -1
 
         if k == N:
             break
-        for j in range(sub):
-            x = rk4_step(f, t + j * h + nudge, x, h - 2 * nudge)
-        steps += sub
-        _check_state(x, n, t + control_period, max_speed, names)
-        if progress is not None and k % every == 0:
+        stepper.set_input(U)
+        stepper.advance(t, sub)
+        # One dot product screens the state: x.x <= max_speed^2 means every entry is
+        # finite and every |q_dot| <= max_speed; otherwise look closely.
+        if not np.dot(x, x) <= speed2:
+            _check_state(x, n, t + control_period, max_speed, names)
+        if progress is not None and k % report == 0:
             progress(k, N)
     if progress is not None:
         progress(N, N)
+
+    log: dict[str, np.ndarray] = {"q": state_log[:, :n], "q_dot": state_log[:, n : 2 * n]}
+    for i, name in enumerate(plant.extra):
+        log[name] = state_log[:, (2 + i) * n : (3 + i) * n]
+    q_d, q_d_dot, q_d_ddot, _ = trajectory(t_log)
+    log.update(q_d=q_d, q_d_dot=q_d_dot, q_d_ddot=q_d_ddot, U_cmd=U_cmd_log, U=U_log)
+    log["d"] = disturbance(t_log)
     log.update(ctrl_log)
-    return t_log, log, steps
+    return t_log, log, N * sub
 
 
 def _check_state(x: np.ndarray, n: int, t: float, max_speed: float, names: list[str]) -> None:
@@ -237,6 +260,7 @@ def _run_setup(setup: Setup, progress: Progress | None):
         max_speed=sim.max_speed,
         joint_names=setup.robot.names,
         progress=progress,
+        log_every=sim.log_every,
     )
 
 

@@ -65,45 +65,62 @@ class ASMC(Controller):
         self.k = self.gain("k")
         self.basis = make_basis(params.basis, params.terms, params.omega0)
         n, size = self.n, self.basis.size
-        self.P_hat = np.zeros((size, n))
-        self.eps_hat = np.zeros(n)
-        self.rho_hat = np.zeros(n)
+        # Estimator states, integrated at the control period: views of one array, so
+        # that logging them is one copy.
+        self._states = np.zeros((size + 2, n))
+        self.P_hat, self.eps_hat, self.rho_hat = _split(self._states, size)
+        # Rate gains times Ts, as the laws below multiply them (same rounding).
+        self._Ts_vartheta = self.Ts * self.vartheta
+        self._Ts_eta = self.Ts * self.eta
+        # Work arrays: compute() allocates nothing but the U it returns.
         self._psi = np.empty(size)
+        self._e = np.empty(n)
+        self._e_dot = np.empty(n)
+        self._tmp = np.empty(n)
+        self._dP = np.empty((size, n))
+        # s and Y_hat are computed directly into their log slots; the estimator
+        # states are copied there before their update.
+        self._logged_states = np.zeros((size + 2, n))
+        P_log, eps_log, rho_log = _split(self._logged_states, size)
         self._log = {
             "s": np.zeros(n),
-            "P_hat": np.zeros((size, n)),
-            "eps_hat": np.zeros(n),
-            "rho_hat": np.zeros(n),
+            "P_hat": P_log,
+            "eps_hat": eps_log,
+            "rho_hat": rho_log,
             "Y_hat": np.zeros(n),
         }
 
     def reset(self) -> None:
-        self.P_hat[:] = 0.0
-        self.eps_hat[:] = 0.0
-        self.rho_hat[:] = 0.0
+        self._states[:] = 0.0  # P_hat, eps_hat, rho_hat
 
     def compute(self, t, q, q_dot, ref: Reference, q_ddot=None) -> np.ndarray:
-        e = ref.q - q
-        e_dot = ref.q_dot - q_dot
-        s = e_dot + self.lam * e  # eq. (9)
+        log, tmp = self._log, self._tmp
+        e = np.subtract(ref.q, q, out=self._e)  # eq. (8)
+        e_dot = np.subtract(ref.q_dot, q_dot, out=self._e_dot)
+        s = np.multiply(self.lam, e, out=log["s"])
+        s += e_dot  # eq. (9): s = e_dot + lambda e
         psi = self.basis.evaluate(t, self._psi)
-        Y_hat = psi @ self.P_hat  # eq. (16), one column per joint
-        d_hat = self.rho_hat * np.sign(s)  # eq. (18)
-        U_r = self.eps_hat + self.k * s  # eq. (25)
-        U = ref.q_ddot + Y_hat + d_hat + self.lam * e_dot + U_r  # eq. (12)
+        Y_hat = np.dot(psi, self.P_hat, out=log["Y_hat"])  # eq. (16), one column per joint
+        # eq. (12): U = q_ddot_d + Y_hat + d_hat + lambda e_dot + U_r, summed in this order
+        U = np.add(ref.q_ddot, Y_hat)
+        U += np.multiply(self.rho_hat, np.sign(s, out=tmp), out=tmp)  # d_hat, eq. (18)
+        U += np.multiply(self.lam, e_dot, out=tmp)
+        U += np.add(self.eps_hat, np.multiply(self.k, s, out=tmp), out=tmp)  # U_r, eq. (25)
 
-        log = self._log
-        log["s"][:] = s
-        log["P_hat"][:] = self.P_hat
-        log["eps_hat"][:] = self.eps_hat
-        log["rho_hat"][:] = self.rho_hat
-        log["Y_hat"][:] = Y_hat
+        np.copyto(self._logged_states, self._states)  # P_hat, eps_hat, rho_hat before the update
 
-        Ts = self.Ts
-        self.P_hat += Ts * np.outer(psi, self.theta * s)  # erratum 2
-        self.eps_hat += Ts * self.vartheta * s  # eq. (27)
-        self.rho_hat += Ts * self.eta * np.abs(s)  # eq. (29)
+        # Forward Euler of the adaptive laws over one control period.
+        dP = np.multiply.outer(psi, np.multiply(self.theta, s, out=tmp), out=self._dP)
+        dP *= self.Ts
+        self.P_hat += dP  # erratum 2: P_hat_dot = theta s Psi
+        self.eps_hat += np.multiply(self._Ts_vartheta, s, out=tmp)  # eq. (27)
+        self.rho_hat += np.multiply(self._Ts_eta, np.abs(s, out=tmp), out=tmp)  # eq. (29)
         return U
 
     def log_values(self) -> dict[str, np.ndarray]:
         return self._log
+
+
+def _split(states: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Views (P_hat (size, n), eps_hat (n,), rho_hat (n,)) of a (size + 2, n) state array."""
+    return states[:size], states[size], states[size + 1]
