@@ -120,7 +120,7 @@ class Sine(Disturbance):
 def _before(edge: float) -> float:
     """``edge`` minus a margin (1e-9 relative, at least 1e-9 s): times that close to a jump
     are evaluated directly, so rounding in ``t - start < width`` can never be misjudged."""
-    return edge - 1e-9 * max(1.0, abs(edge))
+    return edge if math.isinf(edge) else edge - 1e-9 * max(1.0, abs(edge))
 
 
 def make_disturbance(cfg, n: int, file=None) -> Disturbance:
