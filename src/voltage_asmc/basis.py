@@ -8,6 +8,7 @@ polynomials zeta_0..zeta_m of x = sin(omega0 t), which maps [0, inf) into
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 
 import numpy as np
@@ -45,7 +46,8 @@ class Legendre(Basis):
     """Legendre polynomials of x = sin(omega0 t) (Section III)."""
 
     def evaluate(self, t: float, out: np.ndarray | None = None) -> np.ndarray:
-        return legendre(np.sin(self.omega0 * t), self.m, out)
+        # math.sin: t is a scalar here, and numpy's scalar path costs ~1 us per call
+        return legendre(math.sin(self.omega0 * float(t)), self.m, out)
 
 
 BASES: dict[str, type[Basis]] = {"legendre": Legendre}

@@ -155,11 +155,15 @@ class SemiLinearRK4(_Stepper):
         self._new = np.zeros(width)
         self._aba, self._model, self._data = aba
         r, xs = self._rows, self._xs
-        # Views fixed once: q, q_dot of each stage state; tau and the q_ddot slot of each k.
-        self._qv = [(r[0, :n], r[0, n : 2 * n])] + [(xs[:n], xs[n : 2 * n])] * 3
-        self._tau = [r[i, m + 1 :] for i in range(1, 5)]
-        self._acc = [r[i, n : 2 * n] for i in range(1, 5)]
-        self._xs_src = [r[0]] + [xs] * 3
+        # The four stages as fixed views, built once: (time offset / h, coefficients of
+        # the stage state or None for x itself, stage state row, derivative row, q, q_dot,
+        # tau, q_ddot slot of the derivative row).
+        self._plan = []
+        for i, c in enumerate(_STAGE_C):
+            src = r[0] if i == 0 else xs
+            coef = None if i == 0 else self.stages[i - 1]
+            k = r[i + 1]
+            self._plan.append((c, coef, src, k, src[:n], src[n : 2 * n], k[m + 1 :], k[n : 2 * n]))
         self.U = np.zeros(n)
         self._Umd = np.zeros(n)
 
@@ -172,18 +176,27 @@ class SemiLinearRK4(_Stepper):
         np.subtract(self.U, self.d, out=self._Umd)
         np.dot(self._B, self._Umd, out=self._input)
 
-    def _step(self, t: float) -> None:
-        M, rows, xs, h = self._M, self._rows, self._xs, self.h
-        aba, model, data = self._aba, self._model, self._data
-        qv, tau, acc, src = self._qv, self._tau, self._acc, self._xs_src
-        for i in range(4):
-            ts = t + _STAGE_C[i] * h
-            if ts >= self._d_until and self._refresh_d(ts):
-                self._set_input_column()
-            if i:
-                np.dot(self.stages[i - 1], rows, out=xs)
-            np.dot(M, src[i], out=rows[i + 1])
-            q, v = qv[i]
-            acc[i][:] = aba(model, data, q, v, tau[i])
-        np.dot(self.update, rows, out=self._new)
-        self.x[:] = self._new[: self.x.shape[0]]
+    def advance(self, t0: float, steps: int) -> None:
+        """``steps`` RK4 steps from t0 [s] with the held input (the hot loop of a run)."""
+        M, rows, xs, h, h0, nudge = (
+            self._M,
+            self._rows,
+            self._xs,
+            self.h,
+            self.h_nominal,
+            self.nudge,
+        )
+        aba, model, data, dot, plan = self._aba, self._model, self._data, np.dot, self._plan
+        x, new, m = self.x, self._new, self.x.shape[0]
+        for j in range(steps):
+            t = t0 + j * h0 + nudge
+            for c, coef, src, k, q, v, tau, acc in plan:
+                ts = t + c * h
+                if ts >= self._d_until and self._refresh_d(ts):
+                    self._set_input_column()
+                if coef is not None:
+                    dot(coef, rows, out=xs)  # stage state x + c h k_prev
+                dot(M, src, out=k)  # [A x + B (U - d) | 0 | T x]
+                acc[:] = aba(model, data, q, v, tau)  # the q_ddot block, eq. (1)
+            dot(self.update, rows, out=new)
+            x[:] = new[:m]

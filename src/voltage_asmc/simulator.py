@@ -146,16 +146,16 @@ def run_loop(
     needs_acc = controller.needs_acceleration
     # The reference is a function of time only: evaluated in vectorised blocks.
     block = 1024
-    ref_block = trajectory(np.arange(0, min(block, N + 1)) * control_period)
+    kept = logged.tolist()
 
     r = 0  # next log row
-    next_logged = logged[0]
+    next_logged = kept[0]
     for k in range(N + 1):
         t = k * control_period
         j = k % block
-        if j == 0 and k:
-            ref_block = trajectory(np.arange(k, min(k + block, N + 1)) * control_period)
-        ref = Reference(ref_block[0][j], ref_block[1][j], ref_block[2][j], ref_block[3][j])
+        if j == 0:
+            rq, rqd, rqdd, rqddd = trajectory(np.arange(k, min(k + block, N + 1)) * control_period)
+        ref = Reference(rq[j], rqd[j], rqdd[j], rqddd[j])
         qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
         acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
         U_cmd = np.asarray(controller.compute(t, qv[:n], qv[n:], ref, acc), dtype=float)
@@ -180,7 +180,7 @@ def run_loop(
                     ctrl_log[name] = np.empty((rows, *np.shape(val)))
                 ctrl_log[name][r] = val
             r += 1
-            next_logged = logged[r] if r < rows else -1
+            next_logged = kept[r] if r < rows else -1
 
         if k == N:
             break

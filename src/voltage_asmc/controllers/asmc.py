@@ -74,6 +74,7 @@ class ASMC(Controller):
         self._Ts_eta = self.Ts * self.eta
         # Work arrays: compute() allocates nothing but the U it returns.
         self._psi = np.empty(size)
+        self._psi_col = self._psi[:, None]  # Psi as a column: Psi theta s^T by broadcasting
         self._e = np.empty(n)
         self._e_dot = np.empty(n)
         self._tmp = np.empty(n)
@@ -110,7 +111,8 @@ class ASMC(Controller):
         np.copyto(self._logged_states, self._states)  # P_hat, eps_hat, rho_hat before the update
 
         # Forward Euler of the adaptive laws over one control period.
-        dP = np.multiply.outer(psi, np.multiply(self.theta, s, out=tmp), out=self._dP)
+        psi_col = self._psi_col if psi is self._psi else psi[:, None]
+        dP = np.multiply(psi_col, np.multiply(self.theta, s, out=tmp), out=self._dP)
         dP *= self.Ts
         self.P_hat += dP  # erratum 2: P_hat_dot = theta s Psi
         self.eps_hat += np.multiply(self._Ts_vartheta, s, out=tmp)  # eq. (27)

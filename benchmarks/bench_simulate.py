@@ -1,0 +1,327 @@
+"""Cost of one closed-loop run, against Pinocchio's floor and the usual alternative.
+
+For each config (default: configs/scara.yaml and configs/ur5.yaml, their own settings)
+this prints, as medians of ``--repeats`` runs (default 5) interleaved in one process:
+
+* ``run``: wall seconds per simulated second of ``voltage_asmc.simulate`` (the loop
+  alone, as in ``metrics.json``'s wall_time_s), the real-time factor, and the cost of
+  one RK4 plant step [us];
+* ``floor``: a loop that makes only the Pinocchio calls one run makes - the same
+  functions, the same count, the same model and data, the same recorded states - and
+  nothing else (``for q, v, tau in zip(Q, V, TAU): pin.aba(model, data, q, v, tau)``);
+  ratio run / floor;
+* ``alternative``: the same closed loop (same controller, zero-order hold, same plant
+  equations via ``plant.derivative``) written the way it is commonly done: scipy
+  ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-9) from each control sample to the next;
+  ratio alternative / run, and how far its q is from the run's;
+* memory: peak traced memory of a run above the interpreter's baseline (tracemalloc,
+  in a fresh subprocess per measurement, started after the set-up), for the default
+  duration and 10x it, and a 600 s SCARA run with ``simulation.log_every``.
+
+Timings are noisy on a shared machine: the medians and the same-process ratios are the
+figures to read; absolute seconds move with the load. ``--quick`` is a smoke run
+(short durations, 2 repeats). ``--json FILE`` writes everything printed.
+
+    PYTHONPATH=src python benchmarks/bench_simulate.py [--quick] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import solve_ivp
+
+import voltage_asmc as va
+import voltage_asmc.plant as plant_module
+from voltage_asmc.controllers import Reference
+from voltage_asmc.simulator import build
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = [ROOT / "configs" / "scara.yaml", ROOT / "configs" / "ur5.yaml"]
+ALT_RTOL, ALT_ATOL = 1e-6, 1e-9
+TARGETS = {
+    "scara run/floor <= 2.5": ("scara", "run_over_floor", 2.5, "max"),
+    "scara 28 s in < 1.9 s": ("scara", "run_wall_s", 1.9, "max"),
+    "ur5 run/floor <= 2.5": ("ur5", "run_over_floor", 2.5, "max"),
+    "scara alternative/run >= 5": ("scara", "alternative_over_run", 5.0, "min"),
+    "ur5 alternative/run >= 5": ("ur5", "alternative_over_run", 5.0, "min"),
+    "600 s scara peak < 200 MB": ("scara", "long_run_peak_mb", 200.0, "max"),
+}
+
+
+# ----------------------------------------------------------------------------- floor
+
+
+class _RecordingPin:
+    """Stands in for the ``pinocchio`` module inside voltage_asmc.plant during one run:
+    every Pinocchio function called there is recorded (copies of its array arguments)
+    and forwarded."""
+
+    def __init__(self):
+        self.calls: dict[str, list[tuple]] = {}
+
+    def __getattr__(self, name):
+        real = getattr(pin, name)
+        if not callable(real) or isinstance(real, type):
+            return real
+
+        def recorded(model, data, *args):
+            self.calls.setdefault(name, []).append(
+                tuple(np.array(a, copy=True) for a in args)
+            )
+            return real(model, data, *args)
+
+        return recorded
+
+
+def record_pinocchio_calls(setup) -> dict[str, list[np.ndarray]]:
+    """Run once with Pinocchio calls recorded: function name -> stacked argument arrays."""
+    proxy = _RecordingPin()
+    plant_module.pin = proxy
+    try:
+        va.simulate(setup)
+    finally:
+        plant_module.pin = pin
+    return {
+        name: [np.array(col) for col in zip(*calls, strict=True)]
+        for name, calls in proxy.calls.items()
+    }
+
+
+def floor_loop(model, data, recorded: dict[str, list[np.ndarray]]) -> float:
+    """Wall time [s] of the recorded Pinocchio calls alone."""
+    start = time.perf_counter()
+    for name, columns in recorded.items():
+        fn = getattr(pin, name)
+        for args in zip(*columns, strict=True):
+            fn(model, data, *args)
+    return time.perf_counter() - start
+
+
+# ------------------------------------------------------------------------ alternative
+
+
+def alternative_loop(setup) -> tuple[float, np.ndarray]:
+    """The closed loop with scipy solve_ivp between control samples; (wall [s], q log)."""
+    cfg, plant, ctrl = setup.config, setup.plant, setup.controller
+    traj, dist, U_max = setup.trajectory, setup.disturbance, setup.motors.U_max
+    Ts, n = cfg.simulation.control_period, plant.n
+    N = cfg.simulation.samples
+    ctrl.reset()
+    start = time.perf_counter()
+    x = setup.x0.copy()
+    q_log = []
+    for k in range(N + 1):
+        t = k * Ts
+        q, v = x[:n].copy(), x[n : 2 * n].copy()
+        U = np.clip(ctrl.compute(t, q, v, Reference(*traj(t))), -U_max, U_max)
+        q_log.append(q)
+        if k == N:
+            break
+        sol = solve_ivp(
+            lambda tt, xx, U=U: plant.derivative(tt, xx, U, dist(tt)),
+            (t, t + Ts),
+            x,
+            method="RK45",
+            rtol=ALT_RTOL,
+            atol=ALT_ATOL,
+        )
+        x = sol.y[:, -1]
+    return time.perf_counter() - start, np.array(q_log)
+
+
+# ----------------------------------------------------------------------------- memory
+
+
+def memory_child(config: str, duration: float, log_every: int) -> None:
+    """(In a subprocess.) Peak traced memory of one run above the baseline, as JSON."""
+    import resource
+    import tracemalloc
+
+    cfg = va.load_config(
+        config, [f"simulation.duration={duration}", f"simulation.log_every={log_every}"]
+    )
+    setup = build(cfg)
+    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    tracemalloc.start()
+    base = tracemalloc.get_traced_memory()[0]
+    result = va.simulate(setup)
+    peak = tracemalloc.get_traced_memory()[1] - base
+    tracemalloc.stop()
+    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    log_bytes = result.t.nbytes + sum(a.nbytes for a in result.signals.values())
+    print(
+        json.dumps(
+            {
+                "peak_mb": peak / 1e6,
+                "max_rss_growth_mb": (rss1 - rss0) / 1e3,  # ru_maxrss is in KiB on Linux
+                "log_mb": log_bytes / 1e6,
+                "samples": len(result.t),
+            }
+        )
+    )
+
+
+def measure_memory(config: Path, duration: float, log_every: int = 1) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
+    out = subprocess.run(
+        [sys.executable, __file__, "--memory-child", str(config), str(duration), str(log_every)],
+        check=True,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+# ------------------------------------------------------------------------------- main
+
+
+def bench_config(path: Path, repeats: int, duration: float | None) -> dict:
+    overrides = [f"simulation.duration={duration}"] if duration else []
+    setup = build(va.load_config(path, overrides))
+    sim = setup.config.simulation
+    va.simulate(setup)  # warm-up
+    recorded = record_pinocchio_calls(setup)
+    calls = sum(len(cols[0]) for cols in recorded.values())
+    run, floor, alt, alt_q = [], [], [], None
+    result = None
+    for _ in range(repeats):
+        result = va.simulate(setup)
+        run.append(result.metrics["wall_time_s"])
+        floor.append(floor_loop(setup.plant.model, setup.plant.data, recorded))
+        wall, alt_q = alternative_loop(setup)
+        alt.append(wall)
+    steps = result.metrics["steps"]
+    T = sim.duration
+    r, f, a = (statistics.median(x) for x in (run, floor, alt))
+    return {
+        "config": str(path.relative_to(ROOT)),
+        "joints": setup.plant.n,
+        "duration_s": T,
+        "step_s": sim.step,
+        "rk4_steps": steps,
+        "pinocchio_calls": {name: len(cols[0]) for name, cols in recorded.items()},
+        "repeats": repeats,
+        "run_wall_s": r,
+        "run_s_per_sim_s": r / T,
+        "real_time_factor": T / r,
+        "us_per_step": r / steps * 1e6,
+        "floor_wall_s": f,
+        "floor_us_per_call": f / calls * 1e6,
+        "run_over_floor": r / f,
+        "run_over_floor_paired_median": statistics.median(x / y for x, y in zip(run, floor)),
+        "alternative_wall_s": a,
+        "alternative_over_run": a / r,
+        "alternative_over_run_paired_median": statistics.median(
+            x / y for x, y in zip(alt, run)
+        ),
+        "alternative_max_abs_q_diff": float(np.abs(alt_q - result.signals["q"]).max()),
+        "runs_s": run,
+        "floors_s": floor,
+        "alternatives_s": alt,
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("configs", nargs="*", type=Path, default=CONFIGS)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="smoke run: 2.8 s runs, 2 repeats")
+    ap.add_argument("--json", type=Path, help="also write the figures to this file")
+    ap.add_argument("--memory-child", nargs=3, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.memory_child:
+        config, duration, every = args.memory_child
+        memory_child(config, float(duration), int(every))
+        return
+
+    repeats = 2 if args.quick else args.repeats
+    duration = 2.8 if args.quick else None
+    long_duration, long_every = (60.0, 10) if args.quick else (600.0, 10)
+    report: dict = {"machine": {"cpus": os.cpu_count(), "load_avg": os.getloadavg()}}
+    rows = {}
+    for path in args.configs:
+        path = path.resolve()
+        name = path.stem
+        print(f"[{name}] timing {repeats} runs, floors and alternatives ...", flush=True)
+        row = bench_config(path, repeats, duration)
+        T = row["duration_s"]
+        print(f"[{name}] memory at {T:g} s and {10 * T:g} s ...", flush=True)
+        row["memory"] = {
+            f"{T:g}s": measure_memory(path, T),
+            f"{10 * T:g}s": measure_memory(path, 10 * T),
+        }
+        if name == "scara":
+            print(f"[{name}] memory of a {long_duration:g} s run ...", flush=True)
+            for every in (1, long_every):
+                row["memory"][f"{long_duration:g}s_log_every_{every}"] = measure_memory(
+                    path, long_duration, every
+                )
+            row["long_run_peak_mb"] = row["memory"][f"{long_duration:g}s_log_every_{long_every}"][
+                "peak_mb"
+            ]
+        rows[name] = row
+    report["load_avg_end"] = os.getloadavg()
+    report["configs"] = rows
+    report["targets"] = {}
+    for label, (name, key, limit, kind) in TARGETS.items():
+        if name in rows and key in rows[name]:
+            value = rows[name][key]
+            ok = value <= limit if kind == "max" else value >= limit
+            report["targets"][label] = {"value": value, "met": bool(ok)}
+
+    print_table(report, long_duration, long_every)
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=2) + "\n")
+        print(f"written {args.json}")
+
+
+def print_table(report: dict, long_duration: float, long_every: int) -> None:
+    rows = report["configs"]
+    names = list(rows)
+    lines = [
+        ("simulated [s]", "{duration_s:g}"),
+        ("RK4 steps (0.5 ms)", "{rk4_steps}"),
+        ("run: wall [s]", "{run_wall_s:.3f}"),
+        ("run: wall s per simulated s", "{run_s_per_sim_s:.4f}"),
+        ("run: real-time factor", "{real_time_factor:.1f}x"),
+        ("run: us per plant step", "{us_per_step:.1f}"),
+        ("floor: Pinocchio calls only [s]", "{floor_wall_s:.3f}"),
+        ("floor: us per call", "{floor_us_per_call:.2f}"),
+        ("run / floor", "{run_over_floor:.2f}"),
+        ("run / floor (median of pairs)", "{run_over_floor_paired_median:.2f}"),
+        ("alternative (solve_ivp) [s]", "{alternative_wall_s:.2f}"),
+        ("alternative / run", "{alternative_over_run:.1f}x"),
+        ("alternative max |q - q_run|", "{alternative_max_abs_q_diff:.1e}"),
+    ]
+    width = 34
+    print()
+    print("| figure".ljust(width + 2) + "".join(f"| {n:>12} " for n in names) + "|")
+    print("|" + "-" * (width + 1) + "".join("|" + "-" * 14 for _ in names) + "|")
+    for label, fmt in lines:
+        cells = "".join(f"| {fmt.format(**rows[n]):>12} " for n in names)
+        print(f"| {label:<{width}}" + cells + "|")
+    for n in names:
+        for key, mem in rows[n]["memory"].items():
+            print(
+                f"| peak memory {n} {key} [MB]".ljust(width + 2)
+                + f"| {mem['peak_mb']:>8.1f} (log {mem['log_mb']:.1f}, {mem['samples']} samples)"
+            )
+    print()
+    for label, t in report["targets"].items():
+        print(f"target {label:<32} {t['value']:10.3f}  {'met' if t['met'] else 'NOT MET'}")
+    print(f"load average start {report['machine']['load_avg']}, end {report['load_avg_end']}")
+
+
+if __name__ == "__main__":
+    main()
