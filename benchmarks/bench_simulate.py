@@ -20,7 +20,7 @@ this prints, as medians of ``--repeats`` runs (default 5) interleaved in one pro
 
 Timings are noisy on a shared machine: the medians and the same-process ratios are the
 figures to read; absolute seconds move with the load. ``--quick`` is a smoke run
-(short durations, 2 repeats). ``--json FILE`` writes everything printed.
+(1 s runs, 2 repeats, a 20 s long run). ``--json FILE`` writes everything printed.
 
     PYTHONPATH=src python benchmarks/bench_simulate.py [--quick] [--json FILE]
 """
@@ -50,11 +50,11 @@ CONFIGS = [ROOT / "configs" / "scara.yaml", ROOT / "configs" / "ur5.yaml"]
 ALT_RTOL, ALT_ATOL = 1e-6, 1e-9
 TARGETS = {
     "scara run/floor <= 2.5": ("scara", "run_over_floor", 2.5, "max"),
-    "scara 28 s in < 1.9 s": ("scara", "run_wall_s", 1.9, "max"),
+    "scara 28 s in < 1.9 s": ("scara", "run_wall_per_28_sim_s", 1.9, "max"),
     "ur5 run/floor <= 2.5": ("ur5", "run_over_floor", 2.5, "max"),
     "scara alternative/run >= 5": ("scara", "alternative_over_run", 5.0, "min"),
     "ur5 alternative/run >= 5": ("ur5", "alternative_over_run", 5.0, "min"),
-    "600 s scara peak < 200 MB": ("scara", "long_run_peak_mb", 200.0, "max"),
+    "long scara run peak < 200 MB": ("scara", "long_run_peak_mb", 200.0, "max"),
 }
 
 
@@ -75,9 +75,7 @@ class _RecordingPin:
             return real
 
         def recorded(model, data, *args):
-            self.calls.setdefault(name, []).append(
-                tuple(np.array(a, copy=True) for a in args)
-            )
+            self.calls.setdefault(name, []).append(tuple(np.array(a, copy=True) for a in args))
             return real(model, data, *args)
 
         return recorded
@@ -214,16 +212,19 @@ def bench_config(path: Path, repeats: int, duration: float | None) -> dict:
         "repeats": repeats,
         "run_wall_s": r,
         "run_s_per_sim_s": r / T,
+        "run_wall_per_28_sim_s": r / T * 28.0,
         "real_time_factor": T / r,
         "us_per_step": r / steps * 1e6,
         "floor_wall_s": f,
         "floor_us_per_call": f / calls * 1e6,
         "run_over_floor": r / f,
-        "run_over_floor_paired_median": statistics.median(x / y for x, y in zip(run, floor)),
+        "run_over_floor_paired_median": statistics.median(
+            x / y for x, y in zip(run, floor, strict=True)
+        ),
         "alternative_wall_s": a,
         "alternative_over_run": a / r,
         "alternative_over_run_paired_median": statistics.median(
-            x / y for x, y in zip(alt, run)
+            x / y for x, y in zip(alt, run, strict=True)
         ),
         "alternative_max_abs_q_diff": float(np.abs(alt_q - result.signals["q"]).max()),
         "runs_s": run,
@@ -236,7 +237,9 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("configs", nargs="*", type=Path, default=CONFIGS)
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--quick", action="store_true", help="smoke run: 2.8 s runs, 2 repeats")
+    ap.add_argument(
+        "--quick", action="store_true", help="smoke run: 1 s runs, 2 repeats, 20 s long run"
+    )
     ap.add_argument("--json", type=Path, help="also write the figures to this file")
     ap.add_argument("--memory-child", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -246,8 +249,8 @@ def main(argv: list[str] | None = None) -> None:
         return
 
     repeats = 2 if args.quick else args.repeats
-    duration = 2.8 if args.quick else None
-    long_duration, long_every = (60.0, 10) if args.quick else (600.0, 10)
+    duration = 1.0 if args.quick else None
+    long_duration, long_every = (20.0, 10) if args.quick else (600.0, 10)
     report: dict = {"machine": {"cpus": os.cpu_count(), "load_avg": os.getloadavg()}}
     rows = {}
     for path in args.configs:

@@ -9,6 +9,10 @@
   (motor electrics, gear, friction, the input) are one matrix-vector product per
   stage, and nothing is allocated besides ABA's own result.
 
+Hot paths call ``ndarray.dot`` (a C method) rather than ``np.dot``, whose
+``__array_function__`` dispatch costs about as much as the product of these small
+matrices itself.
+
 Both steppers evaluate the disturbance at every stage time, but reuse its last value
 while :meth:`~voltage_asmc.disturbance.Disturbance.constant_until` promises it holds.
 """
@@ -111,9 +115,9 @@ class RK4(_Stepper):
         for i, c in enumerate(_STAGE_C[1:]):
             ts = t + c * h
             self._refresh_d(ts)
-            np.dot(self.stages[i], rows, out=xs)
+            self.stages[i].dot(rows, out=xs)
             f(ts, xs, U, d, k[i + 1])
-        np.dot(self.update, rows, out=self._new)
+        self.update.dot(rows, out=self._new)
         self.x[:] = self._new
 
 
@@ -174,7 +178,7 @@ class SemiLinearRK4(_Stepper):
 
     def _set_input_column(self) -> None:
         np.subtract(self.U, self.d, out=self._Umd)
-        np.dot(self._B, self._Umd, out=self._input)
+        self._B.dot(self._Umd, out=self._input)
 
     def advance(self, t0: float, steps: int) -> None:
         """``steps`` RK4 steps from t0 [s] with the held input (the hot loop of a run)."""
@@ -186,7 +190,7 @@ class SemiLinearRK4(_Stepper):
             self.h_nominal,
             self.nudge,
         )
-        aba, model, data, dot, plan = self._aba, self._model, self._data, np.dot, self._plan
+        aba, model, data, plan = self._aba, self._model, self._data, self._plan
         x, new, m = self.x, self._new, self.x.shape[0]
         for j in range(steps):
             t = t0 + j * h0 + nudge
@@ -195,8 +199,8 @@ class SemiLinearRK4(_Stepper):
                 if ts >= self._d_until and self._refresh_d(ts):
                     self._set_input_column()
                 if coef is not None:
-                    dot(coef, rows, out=xs)  # stage state x + c h k_prev
-                dot(M, src, out=k)  # [A x + B (U - d) | 0 | T x]
+                    coef.dot(rows, out=xs)  # stage state x + c h k_prev
+                M.dot(src, out=k)  # [A x + B (U - d) | 0 | T x]
                 acc[:] = aba(model, data, q, v, tau)  # the q_ddot block, eq. (1)
-            dot(self.update, rows, out=new)
+            self.update.dot(rows, out=new)
             x[:] = new[:m]

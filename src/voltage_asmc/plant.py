@@ -121,9 +121,9 @@ class ElectricRobot(Plant):
 
     def derivative_into(self, t, x, U, d, out):
         n = self.n
-        np.dot(self.T, x, out=self._tau)
+        self.T.dot(x, out=self._tau)
         a = pin.aba(self.model, self.data, self.robot.pin_q(x[:n]), x[n : 2 * n], self._tau)
-        np.dot(self.A, x, out=out)
+        self.A.dot(x, out=out)
         out[n : 2 * n] = a
         out[2 * n :] += (U - d) * self._invL
         return out

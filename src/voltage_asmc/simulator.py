@@ -188,7 +188,7 @@ def run_loop(
         stepper.advance(t, sub)
         # One dot product screens the state: x.x <= max_speed^2 means every entry is
         # finite and every |q_dot| <= max_speed; otherwise look closely.
-        if not np.dot(x, x) <= speed2:
+        if not x.dot(x) <= speed2:
             _check_state(x, n, t + control_period, max_speed, names)
         if progress is not None and k % report == 0:
             progress(k, N)

@@ -101,14 +101,14 @@ class ASMC(Controller):
         s = np.multiply(self.lam, e, out=log["s"])
         s += e_dot  # eq. (9): s = e_dot + lambda e
         psi = self.basis.evaluate(t, self._psi)
-        Y_hat = np.dot(psi, self.P_hat, out=log["Y_hat"])  # eq. (16), one column per joint
+        Y_hat = psi.dot(self.P_hat, out=log["Y_hat"])  # eq. (16), one column per joint
         # eq. (12): U = q_ddot_d + Y_hat + d_hat + lambda e_dot + U_r, summed in this order
         U = np.add(ref.q_ddot, Y_hat)
         U += np.multiply(self.rho_hat, np.sign(s, out=tmp), out=tmp)  # d_hat, eq. (18)
         U += np.multiply(self.lam, e_dot, out=tmp)
         U += np.add(self.eps_hat, np.multiply(self.k, s, out=tmp), out=tmp)  # U_r, eq. (25)
 
-        np.copyto(self._logged_states, self._states)  # P_hat, eps_hat, rho_hat before the update
+        self._logged_states[...] = self._states  # P_hat, eps_hat, rho_hat before the update
 
         # Forward Euler of the adaptive laws over one control period.
         psi_col = self._psi_col if psi is self._psi else psi[:, None]
