@@ -40,3 +40,33 @@ def test_log_every_one_is_the_default():
 def test_log_every_must_be_a_positive_integer(bad):
     with pytest.raises(ConfigError, match="log_every"):
         va.load_config(CONFIG, [f"simulation.log_every={bad}"])
+
+
+@pytest.mark.parametrize("every", [1, 3])
+def test_log_every_on_the_generic_stepper_path(every):
+    """run_loop on a DoubleIntegrator (generic RK4 through derivative_into): same rows kept."""
+    from voltage_asmc.controllers import ControllerContext, make_controller, params_for
+    from voltage_asmc.disturbance import Disturbance
+    from voltage_asmc.plant import DoubleIntegrator
+    from voltage_asmc.simulator import run_loop
+    from voltage_asmc.trajectory import Cosine
+
+    n = 2
+    ctx = ControllerContext(n, 1e-3, np.full(n, 40.0))
+    runs = {}
+    for k in (1, every):
+        ctrl = make_controller("asmc", params_for({"type": "asmc"}), ctx)
+        traj = Cosine(np.full(n, 0.6), np.full(n, 28.0), np.zeros(n))
+        plant = DoubleIntegrator(n)
+        x0 = plant.initial_state(np.array([0.04, 0.05]), np.zeros(n))
+        runs[k] = run_loop(
+            plant, ctrl, traj, Disturbance(n), ctx.U_max, x0, 0.1, 1e-3, 5e-4, log_every=k
+        )
+    (t1, s1, steps1), (tk, sk, stepsk) = runs[1], runs[every]
+    kept = sorted(set(range(0, 101, every)) | {100})
+    np.testing.assert_array_equal(tk, t1[kept])
+    assert steps1 == stepsk == 200
+    for name in ("q", "q_dot", "U", "P_hat"):
+        np.testing.assert_array_equal(sk[name], s1[name][kept])
+    # the loop moved the plant: q follows the reference's start, q_dot grew from 0
+    assert np.all(np.abs(s1["q_dot"][-1]) > 0)
