@@ -159,15 +159,17 @@ class SemiLinearRK4(_Stepper):
         self._new = np.zeros(width)
         self._aba, self._model, self._data = aba
         r, xs = self._rows, self._xs
-        # The four stages as fixed views, built once: (time offset / h, coefficients of
-        # the stage state or None for x itself, stage state row, derivative row, q, q_dot,
-        # tau, q_ddot slot of the derivative row).
-        self._plan = []
-        for i, c in enumerate(_STAGE_C):
-            src = r[0] if i == 0 else xs
-            coef = None if i == 0 else self.stages[i - 1]
-            k = r[i + 1]
-            self._plan.append((c, coef, src, k, src[:n], src[n : 2 * n], k[m + 1 :], k[n : 2 * n]))
+        # Views fixed once. Stage 1 works on x itself: (x row, q, q_dot, derivative row
+        # k1, its tau slot, its q_ddot slot). Stages 2-4 work on the stage state xs:
+        # (time offset / h, coefficients of xs on the rows, derivative row, tau slot,
+        # q_ddot slot).
+        k1 = r[1]
+        self._first = (r[0], r[0, :n], r[0, n : 2 * n], k1, k1[m + 1 :], k1[n : 2 * n])
+        self._xs_qv = (xs[:n], xs[n : 2 * n])
+        self._later = [
+            (_STAGE_C[i], self.stages[i - 1], r[i + 1], r[i + 1, m + 1 :], r[i + 1, n : 2 * n])
+            for i in (1, 2, 3)
+        ]
         self.U = np.zeros(n)
         self._Umd = np.zeros(n)
 
@@ -176,31 +178,33 @@ class SemiLinearRK4(_Stepper):
         self.U[:] = U
         self._set_input_column()
 
+    def _update_d(self, t: float) -> None:
+        if self._refresh_d(t):
+            self._set_input_column()
+
     def _set_input_column(self) -> None:
         np.subtract(self.U, self.d, out=self._Umd)
         self._B.dot(self._Umd, out=self._input)
 
     def advance(self, t0: float, steps: int) -> None:
         """``steps`` RK4 steps from t0 [s] with the held input (the hot loop of a run)."""
-        M, rows, xs, h, h0, nudge = (
-            self._M,
-            self._rows,
-            self._xs,
-            self.h,
-            self.h_nominal,
-            self.nudge,
-        )
-        aba, model, data, plan = self._aba, self._model, self._data, self._plan
+        M, rows, xs, h = self._M, self._rows, self._xs, self.h
+        aba, model, data = self._aba, self._model, self._data
+        x_row, q0, v0, k1, tau1, acc1 = self._first
+        q, v = self._xs_qv
         x, new, m = self.x, self._new, self.x.shape[0]
         for j in range(steps):
-            t = t0 + j * h0 + nudge
-            for c, coef, src, k, q, v, tau, acc in plan:
+            t = t0 + j * self.h_nominal + self.nudge
+            if t >= self._d_until:
+                self._update_d(t)
+            M.dot(x_row, out=k1)  # [A x + B (U - d) | 0 | T x]
+            acc1[:] = aba(model, data, q0, v0, tau1)  # the q_ddot block, eq. (1)
+            for c, coef, k, tau, acc in self._later:
                 ts = t + c * h
-                if ts >= self._d_until and self._refresh_d(ts):
-                    self._set_input_column()
-                if coef is not None:
-                    coef.dot(rows, out=xs)  # stage state x + c h k_prev
-                M.dot(src, out=k)  # [A x + B (U - d) | 0 | T x]
-                acc[:] = aba(model, data, q, v, tau)  # the q_ddot block, eq. (1)
+                if ts >= self._d_until:
+                    self._update_d(ts)
+                coef.dot(rows, out=xs)  # stage state x + c h k_prev
+                M.dot(xs, out=k)
+                acc[:] = aba(model, data, q, v, tau)
             self.update.dot(rows, out=new)
             x[:] = new[:m]

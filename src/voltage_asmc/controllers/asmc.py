@@ -69,16 +69,19 @@ class ASMC(Controller):
         # that logging them is one copy.
         self._states = np.zeros((size + 2, n))
         self.P_hat, self.eps_hat, self.rho_hat = _split(self._states, size)
-        # Rate gains times Ts, as the laws below multiply them (same rounding).
-        self._Ts_vartheta = self.Ts * self.vartheta
-        self._Ts_eta = self.Ts * self.eta
+        # The three adaptive laws as one product per state row (see compute):
+        # rate = coef * gain * drive, coef = [Psi; 1; 1] (a column), gain = Ts [theta
+        # (size rows); vartheta; eta], drive = [s (size + 1 rows); |s|].
+        self._coef = np.ones((size + 2, 1))
+        self._psi = self._coef[:size, 0]  # Psi(t) is written straight into coef
+        self._gain = self.Ts * np.vstack([np.tile(self.theta, (size, 1)), self.vartheta, self.eta])
+        self._drive = np.empty((size + 2, n))
+        self._drive_s, self._drive_abs = self._drive[: size + 1], self._drive[size + 1]
+        self._rate = np.empty((size + 2, n))
         # Work arrays: compute() allocates nothing but the U it returns.
-        self._psi = np.empty(size)
-        self._psi_col = self._psi[:, None]  # Psi as a column: Psi theta s^T by broadcasting
         self._e = np.empty(n)
         self._e_dot = np.empty(n)
         self._tmp = np.empty(n)
-        self._dP = np.empty((size, n))
         # s and Y_hat are computed directly into their log slots; the estimator
         # states are copied there before their update.
         self._logged_states = np.zeros((size + 2, n))
@@ -110,13 +113,16 @@ class ASMC(Controller):
 
         self._logged_states[...] = self._states  # P_hat, eps_hat, rho_hat before the update
 
-        # Forward Euler of the adaptive laws over one control period.
-        psi_col = self._psi_col if psi is self._psi else psi[:, None]
-        dP = np.multiply(psi_col, np.multiply(self.theta, s, out=tmp), out=self._dP)
-        dP *= self.Ts
-        self.P_hat += dP  # erratum 2: P_hat_dot = theta s Psi
-        self.eps_hat += np.multiply(self._Ts_vartheta, s, out=tmp)  # eq. (27)
-        self.rho_hat += np.multiply(self._Ts_eta, np.abs(s, out=tmp), out=tmp)  # eq. (29)
+        # Forward Euler of the adaptive laws over one control period, all rows at once:
+        # P_hat += Ts theta s Psi (erratum 2), eps_hat += Ts vartheta s (eq. 27),
+        # rho_hat += Ts eta |s| (eq. 29).
+        if psi is not self._psi:  # a basis that ignored ``out``
+            self._psi[:] = psi
+        self._drive_s[...] = s
+        np.abs(s, out=self._drive_abs)
+        rate = np.multiply(self._gain, self._drive, out=self._rate)
+        rate *= self._coef
+        self._states += rate
         return U
 
     def log_values(self) -> dict[str, np.ndarray]:
