@@ -192,9 +192,10 @@ class SemiLinearRK4(_Stepper):
         aba, model, data = self._aba, self._model, self._data
         x_row, q0, v0, k1, tau1, acc1 = self._first
         q, v = self._xs_qv
-        x, new, m = self.x, self._new, self.x.shape[0]
+        x, new, new_x = self.x, self._new, self._new[: self.x.shape[0]]
+        h0, nudge = self.h_nominal, self.nudge
         for j in range(steps):
-            t = t0 + j * self.h_nominal + self.nudge
+            t = t0 + j * h0 + nudge
             if t >= self._d_until:
                 self._update_d(t)
             M.dot(x_row, out=k1)  # [A x + B (U - d) | 0 | T x]
@@ -207,4 +208,4 @@ class SemiLinearRK4(_Stepper):
                 M.dot(xs, out=k)
                 acc[:] = aba(model, data, q, v, tau)
             self.update.dot(rows, out=new)
-            x[:] = new[:m]
+            x[:] = new_x

@@ -144,6 +144,7 @@ def run_loop(
     speed2 = max_speed**2
     report = max(1, (N + 1) // 200)
     needs_acc = controller.needs_acceleration
+    shape = (n,)
     # The reference is a function of time only: evaluated in vectorised blocks.
     block = 1024
     kept = logged.tolist()
@@ -159,7 +160,7 @@ def run_loop(
         qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
         acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
         U_cmd = np.asarray(controller.compute(t, qv[:n], qv[n:], ref, acc), dtype=float)
-        if U_cmd.shape != (n,):
+        if U_cmd.shape != shape:
             raise SimulationError(
                 f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
                 t,
@@ -172,13 +173,15 @@ def run_loop(
             U_cmd_log[r] = U_cmd
             U_log[r] = U
             for name, val in controller.log_values().items():
-                if name not in ctrl_log:
+                try:
+                    ctrl_log[name][r] = val
+                except KeyError:  # first time this state is seen
                     if name in reserved:
                         raise SimulationError(
                             f"controller state '{name}' clashes with a plant signal", t
-                        )
+                        ) from None
                     ctrl_log[name] = np.empty((rows, *np.shape(val)))
-                ctrl_log[name][r] = val
+                    ctrl_log[name][r] = val
             r += 1
             next_logged = kept[r] if r < rows else -1
 
