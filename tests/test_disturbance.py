@@ -56,6 +56,7 @@ def test_constant_until_keeps_its_promise(name):
         ("pulse_periodic", 1.5, 1.7),  # joint 2 (period 0.7) starts again at 1.7 s
         ("step", 5.0, 10.0),
         ("step", 13.0, math.inf),
+        ("pulse", 10.0 - 5e-13, 10.0 - 5e-13),  # inside the margin of an edge: no promise
     ],
 )
 def test_constant_until_stops_just_before_the_next_jump(name, t, expected):

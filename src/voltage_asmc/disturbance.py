@@ -35,8 +35,8 @@ class Disturbance:
         return out
 
     def constant_until(self, t: float) -> float:
-        """A time T [s] > t such that d(t') == d(t) for every t <= t' < T, or t itself
-        if no such promise can be made (d may change right away: evaluate it every time).
+        """A time T [s] >= t such that d(t') == d(t) for every t <= t' < T; T == t makes
+        no promise (d may change right away, or t is within the margin of a jump).
 
         The zero disturbance never changes (T = inf). Subclasses with jumps return
         their next jump minus a margin far above rounding (see :func:`_before`).
@@ -70,7 +70,7 @@ class Pulse(Disturbance):
             # a pulse at least as wide as its period is on for good once started
             to_edge = np.where(self.width >= self.period, math.inf, to_edge)
             edges = np.where(tau < 0, self.start, t + to_edge)
-        return _before(float(np.min(edges)))
+        return max(t, _before(float(np.min(edges))))
 
 
 class Step(Disturbance):
@@ -85,7 +85,7 @@ class Step(Disturbance):
 
     def constant_until(self, t: float) -> float:
         ahead = self.start[self.start > t]
-        return _before(float(ahead.min())) if ahead.size else math.inf
+        return max(t, _before(float(ahead.min()))) if ahead.size else math.inf
 
 
 class Sine(Disturbance):
