@@ -1,6 +1,7 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``compare``, ``sweep``, ``animate``, ``validate``, ``robots``.
+Commands: ``simulate``, ``compare``, ``sweep``, ``tune``, ``animate``, ``validate``,
+``robots``.
 Bad input prints one
 paragraph naming the file and field and exits with code 2; a diverging
 simulation exits with code 3; nothing is written in either case.
@@ -312,6 +313,78 @@ def sweep(
         f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",
         soft_wrap=True,
     )
+
+
+@app.command()
+def tune(
+    config: Annotated[Path, typer.Argument(help="YAML config with a tune: section")],
+    trials: Annotated[
+        int | None,
+        typer.Option(
+            "--trials", min=1, help="Finished trials, the baseline included (default: tune.trials)."
+        ),
+    ] = None,
+    jobs: Annotated[
+        int, typer.Option("--jobs", min=1, help="Trials run at a time (local processes).")
+    ] = 1,
+    storage: Annotated[
+        str | None,
+        typer.Option(
+            "--storage", help="Optuna RDB URL to keep / resume the study, e.g. sqlite:///tune.db."
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", min=0, help="TPE sampler seed (default: tune.seed).")
+    ] = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="Output folder (default: <output.dir>-tune)")
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Run the trials on a Dask cluster (tcp://host:8786)."),
+    ] = None,
+) -> None:
+    """Tune the gains of the tune: section with Optuna; write DIR/trials.csv and
+    DIR/best.yaml (the config with the best gains) and print the best cost."""
+    from .progress import DelayedProgress
+    from .tune import TuneInterrupted, run_tuning
+
+    bar = DelayedProgress("tuning", err)
+    try:
+        with bar:
+            done = run_tuning(
+                config,
+                trials,
+                jobs=jobs,
+                storage=storage,
+                seed=seed,
+                out_dir=out_dir,
+                scheduler=scheduler,
+                progress=bar,
+            )
+    except KeyboardInterrupt:
+        raise TuneInterrupted(storage) from None
+    table = Table(title=f"tuning {config}: {done.trials} trials, {done.failed} failed")
+    for col in ("", "trial", *done.best_params, "iae", "effort", "chattering", "cost"):
+        table.add_column(col, justify="left" if not col else "right")
+    rows = [("best", done.best_number, done.best_params, done.best)]
+    if done.baseline is not None:
+        rows.insert(0, ("config's gains", 0, done.baseline_params, done.baseline))
+    for label, number, params, c in rows:
+        table.add_row(
+            label,
+            str(number),
+            *(f"{v:.4g}" if isinstance(v, float) else str(v) for v in params.values()),
+            *(f"{getattr(c, k):.4g}" for k in ("iae", "effort", "chattering", "cost")),
+        )
+    print_wide(table)
+    if done.baseline is not None:
+        out.print(
+            f"best cost {done.best.cost:.6g} vs {done.baseline.cost:.6g} for the config's own "
+            f"gains ({done.best.cost / done.baseline.cost:.3f}x)",
+            soft_wrap=True,
+        )
+    out.print(f"written {done.out_dir}/trials.csv, best.yaml", soft_wrap=True)
 
 
 @app.command()

@@ -3,8 +3,9 @@
 A config is a YAML file with the sections ``robot``, ``motors``,
 ``controller``, ``trajectory``, ``disturbance``, ``initial``, ``simulation``,
 ``metrics``, ``output``, ``controllers`` (gains per controller type, read
-by ``compare``) and ``plant`` (how the simulated plant differs from the
-robot description). Every per-joint value accepts a scalar (the same
+by ``compare``), ``plant`` (how the simulated plant differs from the
+robot description) and ``tune`` (what ``voltage-asmc tune`` varies and
+minimises; ignored by every other command). Every per-joint value accepts a scalar (the same
 for every joint) or a list of length n; lengths are checked when the robot is
 known (:func:`per_joint`). Unknown keys are errors with a did-you-mean.
 Controller gains are validated by the controller's own parameter model
@@ -194,6 +195,142 @@ class PlantConfig(_Section):
     inertia_scale: PerJointPositive = 1.0
 
 
+# --------------------------------------------------------------------------- tune:
+# The ``tune:`` section of ``voltage-asmc tune`` (:mod:`voltage_asmc.tune`, which
+# documents the cost). Its keys are checked by :func:`check_tune` once the
+# controller is known.
+
+
+class TuneRange(_Section):
+    """One tuned gain: ``{low: 1, high: 50, log: true}``; ``type: int`` for
+    integer gains (e.g. ``controller.terms``)."""
+
+    low: float
+    high: float
+    log: bool = False
+    type: Literal["float", "int"] = "float"
+
+    @model_validator(mode="after")
+    def _range(self) -> TuneRange:
+        if not self.low < self.high:
+            raise ValueError(f"needs low < high, got low={self.low:g}, high={self.high:g}")
+        if self.log and self.low <= 0:
+            raise ValueError(f"log: true needs low > 0, got low={self.low:g}")
+        if self.type == "int" and not (self.low.is_integer() and self.high.is_integer()):
+            raise ValueError(
+                f"type: int needs whole numbers, got low={self.low:g}, high={self.high:g}"
+            )
+        return self
+
+
+class TuneWeights(_Section):
+    """Weights of the normalised cost terms (see :mod:`voltage_asmc.tune`) [-]."""
+
+    iae: NonNegative = 1.0
+    effort: NonNegative = 0.2
+    chattering: NonNegative = 0.2
+
+    @model_validator(mode="after")
+    def _some_weight(self) -> TuneWeights:
+        if self.iae == self.effort == self.chattering == 0:
+            raise ValueError("at least one weight must be > 0")
+        return self
+
+
+class TuneReference(_Section):
+    """Normalisers of the cost terms, per joint (written by ``tune`` into best.yaml);
+    if absent they are measured on the config's own gains."""
+
+    iae: PerJointPositive  # [rad s or m s]
+    effort: PerJointPositive  # rms(U) / U_max [-]
+    chattering: PerJointPositive  # [V/s]
+
+
+class TuneConfig(_Section):
+    """``tune:``: the gains to tune (dotted ``controller.<gain>`` keys -> a
+    :class:`TuneRange`), the cost weights, the default number of trials and seed,
+    and an optional shorter ``duration`` [s] of the tuning runs."""
+
+    params: dict[str, dict[str, Any]] = Field(min_length=1)
+    weights: TuneWeights = Field(default_factory=TuneWeights)
+    trials: int = Field(50, ge=1)
+    seed: int = Field(0, ge=0)
+    duration: Positive | None = None  # [s]; default: simulation.duration
+    penalty: Positive = 1000.0  # cost of a failed / diverging trial [-]
+    reference: TuneReference | None = None
+
+    def ranges(self, file: Path | None = None) -> dict[str, TuneRange]:
+        """Dotted key -> validated range (raises ConfigError naming ``tune.params.<key>``)."""
+        out = {}
+        for key, raw in self.params.items():
+            try:
+                out[key] = TuneRange.model_validate(raw)
+            except ValidationError as exc:
+                sub, reason = format_validation_error(
+                    exc, TuneRange, prefix=f"tune.params.{key}", section_model=TuneRange
+                )
+                raise ConfigError(reason, sub, file) from None
+        return out
+
+
+def check_tune(cfg: Config) -> None:
+    """Check the ``tune:`` keys against the active controller: each must be
+    ``controller.<gain>`` with a numeric gain, and both ends of its range must be
+    valid values of that gain. Raises :class:`ConfigError` with a did-you-mean."""
+    from .controllers import controller_class, params_for
+
+    tune, src = cfg.tune, cfg.source
+    if tune is None:
+        return
+    name = cfg.controller.type
+    fields = controller_class(name, "controller.type", src).Params.model_fields
+    numeric = {
+        (f.alias or k): f.default
+        for k, f in fields.items()
+        if isinstance(f.default, int | float) and not isinstance(f.default, bool)
+    }
+    if tune.duration is not None and tune.duration < cfg.simulation.control_period:
+        raise ConfigError(
+            f"must be at least one control_period ({cfg.simulation.control_period:g} s), "
+            f"got {tune.duration:g}",
+            "tune.duration",
+            src,
+        )
+    gains = dict(cfg.controller.model_extra or {})
+    for key, rng in tune.ranges(src).items():
+        field = f"tune.params.{key}"
+        section, _, gain = key.partition(".")
+        if section != "controller" or not gain or "." in gain:
+            close = difflib.get_close_matches(section, ["controller"], n=1, cutoff=0.5)
+            hint = " (did you mean 'controller'?)" if close and section != "controller" else ""
+            raise ConfigError(
+                f"only gains of the controller can be tuned: give 'controller.<gain>'{hint}, "
+                f"one of {', '.join('controller.' + g for g in numeric)}",
+                field,
+                src,
+            )
+        if gain not in numeric:
+            raise ConfigError(
+                unknown_key_message(gain, list(numeric))
+                + f" (numeric gains of controller '{name}')",
+                field,
+                src,
+            )
+        if isinstance(numeric[gain], int) and rng.type != "int":
+            raise ConfigError(
+                f"'{gain}' is an integer gain: add 'type: int' to its range", field, src
+            )
+        for end in ("low", "high"):
+            value = getattr(rng, end)
+            value = int(value) if rng.type == "int" else value
+            try:
+                params_for({"type": name, **gains, gain: value}, file=src)
+            except ConfigError as exc:
+                raise ConfigError(
+                    f"{end}={value:g} is not a valid '{gain}': {exc.reason}", f"{field}.{end}", src
+                ) from None
+
+
 class Config(_Section):
     """A whole run. ``source`` is the file it came from (``None`` if built in Python)."""
 
@@ -209,6 +346,7 @@ class Config(_Section):
     #: gains per controller type for ``compare`` (``{smc: {lambda: 10, gamma: 10}, ...}``)
     controllers: dict[str, dict[str, Any] | None] = Field(default_factory=dict)
     plant: PlantConfig = Field(default_factory=PlantConfig)
+    tune: TuneConfig | None = None  # voltage-asmc tune only
     source: Path | None = Field(default=None, exclude=True)
 
     @field_validator("controllers", mode="before")
@@ -289,6 +427,8 @@ class Config(_Section):
             }
         else:
             data.pop("controllers", None)
+        if self.tune is None:
+            data.pop("tune", None)
         return data
 
 
@@ -492,6 +632,7 @@ def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
     cfg.controller_params()  # validate the gains now, not at run time
     for name in cfg.controllers:
         cfg.gains_for(name)
+    check_tune(cfg)
     return cfg
 
 

@@ -68,6 +68,7 @@ __all__ = [
     "run_data",
     "run_one",
     "run_sweep",
+    "run_tasks",
 ]
 
 
@@ -256,6 +257,15 @@ def _dask(tasks: list[Task], client) -> Iterator[dict]:
         fut.release()
 
 
+def run_tasks(tasks: list[Task], jobs: int | None = None, client=None) -> Iterator[dict]:
+    """Run tasks on the sweep engine: a Dask ``client`` if given, else ``jobs`` local
+    processes (default: all cores; 1 runs them here, in order). Yields the
+    :func:`run_one` results as runs finish (any order with more than one worker)."""
+    if client is not None:
+        return _dask(tasks, client)
+    return _local(tasks, max(1, min(jobs or _cores(), len(tasks))))
+
+
 # ----------------------------------------------------------------- the sweep
 
 
@@ -361,11 +371,7 @@ def _run(
     if progress is not None:
         progress(count, total)
     if tasks:
-        engine = (
-            _dask(tasks, client)
-            if client is not None
-            else _local(tasks, max(1, min(jobs or _cores(), len(tasks))))
-        )
+        engine = run_tasks(tasks, jobs, client)
         try:
             for res in engine:
                 table.append(_row(res, values[res["run_id"]], sw.keys, header))
