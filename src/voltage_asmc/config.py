@@ -255,6 +255,7 @@ class TuneConfig(_Section):
     weights: TuneWeights = Field(default_factory=TuneWeights)
     trials: int = Field(50, ge=1)
     seed: int = Field(0, ge=0)
+    startup_trials: int = Field(10, ge=1)  # random trials before TPE models the cost
     duration: Positive | None = None  # [s]; default: simulation.duration
     penalty: Positive = 1000.0  # cost of a failed / diverging trial [-]
     reference: TuneReference | None = None
@@ -262,7 +263,13 @@ class TuneConfig(_Section):
     def ranges(self, file: Path | None = None) -> dict[str, TuneRange]:
         """Dotted key -> validated range (raises ConfigError naming ``tune.params.<key>``)."""
         out = {}
+        allowed = _allowed_keys(TuneRange)
         for key, raw in self.params.items():
+            # a misspelt key first: it also makes a required one look missing
+            for name in raw:
+                if name not in allowed:
+                    reason = unknown_key_message(str(name), allowed)
+                    raise ConfigError(reason, f"tune.params.{key}.{name}", file)
             try:
                 out[key] = TuneRange.model_validate(raw)
             except ValidationError as exc:

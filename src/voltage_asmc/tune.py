@@ -10,6 +10,7 @@ the config's ``tune:`` section (:class:`~voltage_asmc.config.TuneConfig`)::
       weights: {iae: 1.0, effort: 0.2, chattering: 0.2}
       trials: 40                                # default of --trials
       seed: 0                                   # default of --seed
+      startup_trials: 10                        # random trials before TPE models the cost
       duration: 4.0                             # [s] tuning runs (default: simulation.duration)
       penalty: 1000.0                           # cost of a failed trial
 
@@ -233,7 +234,7 @@ def _open_study(file: Path, cfg: Config, storage: str | None, seed: int):
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    sampler = optuna.samplers.TPESampler(seed=seed)
+    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=cfg.tune.startup_trials)
     try:
         study = optuna.create_study(
             study_name=f"voltage-asmc:{file.stem}",
