@@ -112,13 +112,34 @@ def test_cost_is_the_documented_formula_from_the_time_series(study):
     np.testing.assert_allclose(cost, outcome.best.cost, rtol=1e-9)
 
 
-def test_parallel_batches_give_the_serial_baseline(study, tmp_path):
-    config, _, out = study
-    done = run_tuning(config, 4, jobs=2, seed=0, out_dir=tmp_path / "par")
-    rows = read_rows(tmp_path / "par")
+@pytest.fixture(scope="module")
+def parallel(study, tmp_path_factory):
+    """4 trials asked 2 at a time, run on 2 local worker processes."""
+    config, _, _ = study
+    out = tmp_path_factory.mktemp("par")
+    done = run_tuning(config, 4, jobs=2, seed=0, out_dir=out)
+    return done, read_rows(out)
+
+
+def test_parallel_batches_give_the_serial_baseline(study, parallel):
+    done, rows = parallel
     assert len(rows) == 4 and all(r["state"] == "ok" for r in rows)
-    assert rows[0] == read_rows(out)[0]  # the same numbers from worker processes
+    assert rows[0] == read_rows(study[2])[0]  # the same numbers from worker processes
     assert done.trials == 4
+
+
+def test_dask_cluster_gives_the_trials_of_local_jobs(study, parallel, tmp_path):
+    """The same batches (jobs=2) on a Dask LocalCluster: the same trials, as the study
+    is told in trial order whoever finishes first."""
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        run_tuning(
+            study[0], 4, jobs=2, seed=0, out_dir=tmp_path / "dask",
+            scheduler=cluster.scheduler_address,
+        )  # fmt: skip
+    assert read_rows(tmp_path / "dask") == parallel[1]
 
 
 def test_diverging_trial_is_recorded_with_the_penalty(tmp_path):

@@ -179,6 +179,13 @@ class TuneOutcome:
     baseline_params: dict[str, Any] = field(default_factory=dict)
 
 
+def _require_optuna() -> None:
+    try:
+        import optuna  # noqa: F401
+    except ImportError:
+        raise ConfigError("tune needs Optuna: pip install 'voltage-asmc[tune]'", "tune") from None
+
+
 def _load(config: str | Path) -> tuple[Path, dict, Config]:
     file = Path(config).resolve()
     data = _read_yaml(file)
@@ -292,6 +299,7 @@ def run_tuning(
         ConfigError: no or a bad ``tune:`` section, a bad storage, or reference
             gains that cannot be normalised (they fail, or give a zero term).
     """
+    _require_optuna()
     from optuna.trial import TrialState
 
     file, data, cfg = _load(config)
