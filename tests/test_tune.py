@@ -8,6 +8,11 @@ Every tuning run is a 1 s SCARA run (configs/scara.yaml shortened).
 from __future__ import annotations
 
 import csv
+import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -216,3 +221,57 @@ def test_simulate_ignores_the_tune_section(tmp_path):
     with_tune = simulate(load_config(config)).metrics["iae"]
     plain = simulate(load_config(ROOT / "configs" / "scara.yaml", {"simulation.duration": 0.2}))
     assert with_tune == plain.metrics["iae"]
+
+
+def test_shipped_tune_scara_is_the_papers_config_plus_a_tune_section(root):
+    tuned = load_config(root / "configs" / "tune-scara.yaml").to_dict()
+    paper = load_config(root / "configs" / "scara.yaml").to_dict()
+    assert set(tuned.pop("tune")["params"]) == {
+        "controller.lambda", "controller.theta", "controller.k", "controller.eta"
+    }  # fmt: skip
+    assert tuned == paper  # trial 0 is the paper's Section V
+
+
+def test_ctrl_c_keeps_the_trials_in_the_storage_and_a_resume_finishes(tmp_path):
+    """Ctrl-C: exit 130, one paragraph, no output folder; the finished trials stay in
+    the storage, the interrupted one is marked fail, a resume adds new trials."""
+    import optuna
+
+    tune = {**TUNE, "params": {"controller.lambda": TUNE["params"]["controller.lambda"]}}
+    config = write_config(tmp_path, {**tune, "trials": 500, "duration": 2.0})
+    url = f"sqlite:///{tmp_path / 'tune.db'}"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    cmd = [sys.executable, "-m", "voltage_asmc.cli", "tune", str(config), "--storage", url,
+           "--out", str(tmp_path / "out")]  # fmt: skip
+    proc = subprocess.Popen(
+        cmd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # background test runners start children with SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
+    deadline = time.monotonic() + 60
+    finished = 0
+    while finished < 3 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.3)
+        try:
+            study = optuna.load_study(study_name="voltage-asmc:tune", storage=url)
+            finished = len(study.get_trials(states=(optuna.trial.TrialState.COMPLETE,)))
+        except KeyError:  # not created yet
+            pass
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert "interrupted" in err and url in err and "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+    study = optuna.load_study(study_name="voltage-asmc:tune", storage=url)
+    finished = len(study.get_trials(states=(optuna.trial.TrialState.COMPLETE,)))
+    done = run_tuning(config, finished + 2, storage=url, out_dir=tmp_path / "out")
+    rows = read_rows(tmp_path / "out")
+    ok = [r for r in rows if r["state"] == "ok"]
+    assert done.trials == len(ok) == finished + 2 >= 5
+    assert {r["state"] for r in rows} <= {"ok", "fail"}
+    lambdas = [r["controller.lambda"] for r in ok]
+    assert len(set(lambdas)) == len(lambdas)  # the resumed sampler does not redo trials

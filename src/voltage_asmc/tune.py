@@ -46,8 +46,10 @@ which worker finishes first, the same seed and the same ``jobs`` give the same
 trials (serially and in parallel). ``storage`` is an Optuna RDB URL
 (``sqlite:///tune.db``): the study (named after the config file) is kept there
 and a second run with the same URL continues it up to ``trials`` finished
-trials. A resumed study is valid but not the same trials as an uninterrupted
-run (the sampler's generator restarts from the seed).
+trials, its sampler seeded with ``seed + trials already in the study`` (the
+seed alone would redo the first random trials): a resumed study is valid and
+reproducible, but not the same trials as an uninterrupted run. Trials a killed
+run left unfinished are marked ``fail`` and not counted.
 """
 
 from __future__ import annotations
@@ -259,6 +261,11 @@ def _open_study(file: Path, cfg: Config, storage: str | None, seed: int):
             f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: {exc}",
             "--storage",
         ) from None
+    existing = len(study.get_trials(deepcopy=False))
+    if existing:  # a resumed study: a fresh stream, else it would redo the first trials
+        study.sampler = optuna.samplers.TPESampler(
+            seed=seed + existing, n_startup_trials=cfg.tune.startup_trials
+        )
     ident = _identity(cfg)
     old = study.user_attrs.get("identity")
     if old is None:
