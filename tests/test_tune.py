@@ -147,6 +147,16 @@ def test_dask_cluster_gives_the_trials_of_local_jobs(study, parallel, tmp_path):
     assert read_rows(tmp_path / "dask") == parallel[1]
 
 
+def test_integer_gains_are_tuned_as_integers(tmp_path):
+    tune = {**TUNE, "params": {"controller.terms": {"low": 1, "high": 8, "type": "int"}}}
+    config = write_config(tmp_path, tune)
+    done = run_tuning(config, 4, out_dir=tmp_path / "out")
+    terms = [r["controller.terms"] for r in read_rows(tmp_path / "out")]
+    assert terms[0] == "4" and all(t.isdigit() and 1 <= int(t) <= 8 for t in terms)
+    best = load_config(tmp_path / "out" / "best.yaml").controller_params()
+    assert best.terms == done.best_params["controller.terms"]
+
+
 def test_diverging_trial_is_recorded_with_the_penalty(tmp_path):
     """lambda >= 60 makes |q_dot| exceed max_speed = 0.6 rad/s (the paper's gains
     peak at 0.43 rad/s in the first second): those trials diverge."""
