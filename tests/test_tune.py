@@ -226,6 +226,15 @@ def test_missing_tune_section_and_bad_storage(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+def test_reference_gains_that_diverge_exit_2(tmp_path, capsys):
+    """The config's own gains normalise the cost: if they diverge there is no cost."""
+    config = write_config(tmp_path, TUNE, max_speed=0.1)  # the paper's gains peak at 0.43 rad/s
+    assert main(["tune", str(config), "--out", str(tmp_path / "out")]) == 2
+    err = " ".join(capsys.readouterr().err.split())
+    assert "the config's own gains" in err and "diverged" in err and "tune.reference" in err
+    assert not (tmp_path / "out").exists()
+
+
 def test_simulate_ignores_the_tune_section(tmp_path):
     config = write_config(tmp_path, TUNE, duration=0.2)
     with_tune = simulate(load_config(config)).metrics["iae"]

@@ -135,9 +135,10 @@ def trial_cost(
     """J of one run_one result (see the module docstring); ``tune.penalty`` if it failed."""
     if result["status"] == "ok":
         raw = raw_terms(result["metrics"], joints, U_max)
-        norm = {k: float(np.mean(raw[k] / reference[k])) for k in TERMS}
-        w = tune.weights
-        cost = w.iae * norm["iae"] + w.effort * norm["effort"] + w.chattering * norm["chattering"]
+        with np.errstate(divide="ignore", invalid="ignore"):  # a zero-weight term may be 0/0
+            norm = {k: float(np.mean(raw[k] / reference[k])) for k in TERMS}
+        weights = tune.weights.model_dump()
+        cost = sum(weights[k] * norm[k] for k in TERMS if weights[k] > 0)
         if math.isfinite(cost):
             return TrialCost(
                 **norm, cost=cost, status="ok", raw={k: raw[k].tolist() for k in TERMS}
@@ -149,9 +150,12 @@ def trial_cost(
     return TrialCost(nan, nan, nan, tune.penalty, "failed", error)
 
 
-def _reference_of(raw: dict[str, list[float]], joints: list[str], file: Path | None) -> dict:
+def _reference_of(raw: dict, joints: list[str], tune: TuneConfig, file: Path | None) -> dict:
+    """The reference terms; a weighted one must be > 0 on every joint (it divides)."""
     ref = {k: np.asarray(raw[k], dtype=float) for k in TERMS}
     for k in TERMS:
+        if getattr(tune.weights, k) == 0:
+            continue
         zero = [j for j, v in zip(joints, ref[k], strict=True) if not v > 0]
         if zero:
             raise ConfigError(
@@ -328,9 +332,10 @@ def run_tuning(
         }
     out = Path(out_dir) if out_dir is not None else _default_out(cfg)
     fixed = {DURATION: tune.duration} if tune.duration is not None else {}
+    own = _own_gains(cfg, ranges)
     client = connect(scheduler) if scheduler else None
-    study = _open_study(file, cfg, storage, seed)
     try:
+        study = _open_study(file, cfg, storage, seed)
         # trials a killed run left RUNNING are given up (one tune process per study)
         for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
             study.tell(t.number, state=TrialState.FAIL)
@@ -345,7 +350,7 @@ def run_tuning(
         if not has_baseline:
             with warnings.catch_warnings():  # an own gain outside its range is still tried
                 warnings.simplefilter("ignore")
-                study.enqueue_trial(_own_gains(cfg, ranges), user_attrs={"baseline": True})
+                study.enqueue_trial(own, user_attrs={"baseline": True})
 
         def finished() -> int:
             return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
@@ -373,7 +378,7 @@ def run_tuning(
                         file,
                     )
                 raw = raw_terms(first["metrics"], joints, U_max)
-                reference = _reference_of({k: raw[k].tolist() for k in TERMS}, joints, file)
+                reference = _reference_of(raw, joints, tune, file)
                 study.set_user_attr("reference", {k: reference[k].tolist() for k in TERMS})
             for t in batch:  # in trial order: the study does not depend on who finished first
                 c = trial_cost(results[t.number], joints, U_max, reference, tune)
