@@ -17,16 +17,24 @@ import numpy as np
 Switching = Literal["sign", "sat", "tanh"]
 
 
-def make_switch(kind: Switching = "sign", phi: float = 0.0) -> Callable[[np.ndarray], np.ndarray]:
-    """The function s -> switch(s) of the given kind and boundary-layer width phi (> 0
-    for sat and tanh)."""
+def make_switch(kind: Switching = "sign", phi: float = 0.0) -> Callable[..., np.ndarray]:
+    """The function ``switch(s, out=None)`` of the given kind and boundary-layer width
+    phi (> 0 for sat and tanh); ``out`` avoids an allocation in the control loop."""
     if kind == "sign":
         return np.sign
     if not phi > 0:
         raise ValueError(f"switching '{kind}' needs a boundary-layer width phi > 0, got {phi}")
     inv = 1.0 / phi
+
+    def sat(s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        out = np.multiply(s, inv, out=out)
+        return np.clip(out, -1.0, 1.0, out=out)
+
+    def tanh(s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        return np.tanh(np.multiply(s, inv, out=out), out=out)
+
     if kind == "sat":
-        return lambda s: np.clip(s * inv, -1.0, 1.0)
+        return sat
     if kind == "tanh":
-        return lambda s: np.tanh(s * inv)
+        return tanh
     raise ValueError(f"unknown switching '{kind}'; allowed: sign, sat, tanh")
