@@ -3,9 +3,10 @@
 A config is a YAML file with the sections ``robot``, ``motors``,
 ``controller``, ``trajectory``, ``disturbance``, ``initial``, ``simulation``,
 ``metrics``, ``output``, ``controllers`` (gains per controller type, read
-by ``compare``) and ``plant`` (how the simulated plant differs from the
-robot description). Every per-joint value accepts a scalar (the same
-for every joint) or a list of length n; lengths are checked when the robot is
+by ``compare``), ``plant`` (how the simulated plant differs from the
+robot description) and ``sensors`` (what the controller measures). Every
+per-joint value accepts a scalar (the same for every joint) or a list of
+length n; lengths are checked when the robot is
 known (:func:`per_joint`). Unknown keys are errors with a did-you-mean.
 Controller gains are validated by the controller's own parameter model
 (:mod:`voltage_asmc.controllers`), so a new controller brings its own schema.
@@ -143,6 +144,9 @@ class SimulationConfig(_Section):
     # keep every k-th control sample in the log (and the last one): bounds memory on long
     # runs; metrics are computed from the kept samples
     log_every: int = Field(1, ge=1)
+    # Remark 1: the voltage computed at t_k is applied at t_k + input_delay [s], a multiple
+    # of control_period (0: no delay); zero voltage is applied before the first arrives
+    input_delay: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _step_divides_period(self) -> SimulationConfig:
@@ -158,7 +162,18 @@ class SimulationConfig(_Section):
             )
         if self.duration < self.control_period:
             raise ValueError("duration must be at least one control_period")
+        delay = self.input_delay / self.control_period
+        if abs(delay - round(delay)) > 1e-9 * max(1.0, delay):
+            raise ValueError(
+                f"input_delay ({self.input_delay:g} s) must be a multiple of control_period "
+                f"({self.control_period:g} s), e.g. {round(delay) * self.control_period:g} s"
+            )
         return self
+
+    @property
+    def delay_samples(self) -> int:
+        """input_delay in control periods."""
+        return int(round(self.input_delay / self.control_period))
 
     @property
     def substeps(self) -> int:
@@ -179,6 +194,39 @@ class OutputConfig(_Section):
     dir: str = "results"  # relative to the config file
 
 
+class PayloadConfig(_Section):
+    """``plant.payload:``: a rigid payload fixed to ``link`` at ``time`` (plant only).
+
+    ``com`` is its centre of mass in the link's URDF frame [m]; ``inertia`` its
+    rotational inertia about that COM in the same frame [kg m^2], either the
+    principal values [ixx, iyy, izz] or the URDF six [ixx, ixy, ixz, iyy, iyz, izz]
+    (default: a point mass).
+    """
+
+    link: str
+    mass: Positive  # [kg]
+    time: NonNegative = 0.0  # [s], applied at the first control sample t_k >= time
+    com: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    inertia: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+    @field_validator("com")
+    @classmethod
+    def _three(cls, value: list[float]) -> list[float]:
+        if len(value) != 3:
+            raise ValueError(f"com must be [x, y, z] in metres, got {len(value)} values")
+        return value
+
+    @field_validator("inertia")
+    @classmethod
+    def _inertia_shape(cls, value: list[float]) -> list[float]:
+        if len(value) not in (3, 6):
+            raise ValueError(
+                "inertia must be [ixx, iyy, izz] or [ixx, ixy, ixz, iyy, iyz, izz] [kg m^2], "
+                f"got {len(value)} values"
+            )
+        return value
+
+
 class PlantConfig(_Section):
     """``plant:``: how the simulated plant differs from the robot description.
 
@@ -195,6 +243,52 @@ class PlantConfig(_Section):
     mass_scale: PerJointPositive = 1.0
     # scales only the rotational inertia about the COM (mass distribution) [-]
     inertia_scale: PerJointPositive = 1.0
+    # --- issue 7: time-varying plant and joint friction (link side, into ABA's tau)
+    payload: PayloadConfig | None = None
+    friction_viscous: PerJointNonNegative = 0.0  # b_v [N m s/rad | N s/m]
+    friction_coulomb: PerJointNonNegative = 0.0  # tau_c [N m | N]
+    # velocity [rad/s | m/s] of tanh(q_dot / w) replacing sign(q_dot); 0: the exact sign
+    coulomb_smoothing: NonNegative = 0.0
+
+
+class SensorsConfig(_Section):
+    """``sensors:``: what the controller measures (:mod:`voltage_asmc.sensors`).
+
+    The defaults are the paper's assumption: q and q_dot measured exactly.
+    """
+
+    # encoder resolution: counts per revolution of revolute joints and metres per count
+    # of prismatic joints (0: not quantised); a scalar applies to the joints of its kind
+    counts_per_rev: PerJointNonNegative = 0.0
+    metres_per_count: PerJointNonNegative = 0.0
+    noise_std: PerJointNonNegative = 0.0  # Gaussian noise on q [rad | m]
+    seed: int = 0  # of the noise generator (reproducible runs)
+    # the velocity the controller sees: true / measured (exact), filtered (first-order
+    # low-pass of the backward difference of the measured q), levant (robust exact
+    # differentiator, first order)
+    velocity: Literal[True, "measured", "filtered", "levant"] = True
+    filter_time_constant: PerJointPositive = 0.005  # [s], velocity: filtered
+    # Lipschitz constant of q_dot, L >= |q_ddot| [rad/s^2 | m/s^2], velocity: levant
+    levant_L: PerJointPositive | None = None
+    levant_lambda1: Positive = 1.5
+    levant_lambda0: Positive = 1.1
+    levant_substeps: int = Field(1, ge=1)  # Euler steps per control period
+
+    @field_validator("velocity", mode="before")
+    @classmethod
+    def _velocity_word(cls, value: Any) -> Any:
+        if value is False or value is None:
+            raise ValueError("the controller needs a velocity: true (measured), filtered or levant")
+        return value
+
+    @model_validator(mode="after")
+    def _levant_needs_L(self) -> SensorsConfig:
+        if self.velocity == "levant" and self.levant_L is None:
+            raise ValueError(
+                "velocity: levant needs levant_L, the Lipschitz constant of q_dot "
+                "(a bound on |q_ddot|) [rad/s^2 or m/s^2], scalar or one per joint"
+            )
+        return self
 
 
 class Config(_Section):
@@ -212,6 +306,7 @@ class Config(_Section):
     #: gains per controller type for ``compare`` (``{smc: {lambda: 10, gamma: 10}, ...}``)
     controllers: dict[str, dict[str, Any] | None] = Field(default_factory=dict)
     plant: PlantConfig = Field(default_factory=PlantConfig)
+    sensors: SensorsConfig = Field(default_factory=SensorsConfig)
     source: Path | None = Field(default=None, exclude=True)
 
     @field_validator("controllers", mode="before")

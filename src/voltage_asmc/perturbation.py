@@ -12,18 +12,27 @@ mass scale s_m and inertia scale s_I, its spatial inertia (mass m, COM c, rotati
 inertia I_c about the COM) becomes (s_m m, c, s_m s_I I_c): s_m alone is a denser
 material (the link's terms of D(q), C and G all scale by s_m), s_I alone
 redistributes the mass about the COM.
+
+Time-varying plant: :func:`payload_event` adds a payload's spatial inertia to the
+body of a named link at a given time (a :class:`PlantEvent` the simulator applies at
+a control sample); joint friction is a property of the plant itself
+(:class:`~voltage_asmc.plant.ElectricRobot`).
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import difflib
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
-from .config import PlantConfig, per_joint
+from .config import PayloadConfig, PlantConfig, per_joint
+from .errors import ConfigError
 from .robot import Robot
 
 
@@ -48,7 +57,7 @@ def plant_robot(robot: Robot, plant: PlantConfig, file: Path | None = None) -> R
         ConfigError: a per-link list does not have one value per actuated joint
             (field ``plant.<name>``).
     """
-    if plant == PlantConfig():
+    if plant.mass_scale == 1.0 and plant.inertia_scale == 1.0:
         return robot
     n = robot.n
     mass = per_joint(plant.mass_scale, n, "plant.mass_scale", file=file)
@@ -62,3 +71,73 @@ def plant_robot(robot: Robot, plant: PlantConfig, file: Path | None = None) -> R
         for i, j in enumerate(robot.joints)
     ]
     return changed
+
+
+# ------------------------------------------------------------- time-varying plant
+
+
+@dataclass
+class PlantEvent:
+    """A change of the simulated plant at ``time`` [s] (applied by the simulator at the
+    first control sample t_k >= time; ``undo`` restores the nominal plant)."""
+
+    time: float
+    apply: Callable[[], None]
+    undo: Callable[[], None]
+    description: str = ""
+
+
+def payload_inertia(model: pin.Model, payload: PayloadConfig, file: Path | None = None):
+    """(joint id, spatial inertia) of ``payload`` expressed in the frame of the joint that
+    moves ``payload.link`` in ``model`` (the body the link belongs to after the reduction).
+
+    Raises:
+        ConfigError: unknown link, or a link that no actuated joint moves
+            (field ``plant.payload.link``).
+    """
+    field = "plant.payload.link"
+    links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+    if payload.link not in links:
+        close = difflib.get_close_matches(payload.link, links, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        raise ConfigError(
+            f"unknown link '{payload.link}'{hint} Links: {', '.join(links)}", field, file
+        )
+    frame = model.frames[model.getFrameId(payload.link, pin.FrameType.BODY)]
+    jid = int(frame.parentJoint)
+    if jid == 0:
+        raise ConfigError(
+            f"link '{payload.link}' is fixed to the base (no actuated joint moves it): a "
+            f"payload there does not change the dynamics; choose a moving link",
+            field,
+            file,
+        )
+    inertia = np.asarray(payload.inertia, dtype=float)
+    if inertia.size == 3:
+        rot = np.diag(inertia)
+    else:  # URDF order ixx, ixy, ixz, iyy, iyz, izz
+        ixx, ixy, ixz, iyy, iyz, izz = inertia
+        rot = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    in_link = pin.Inertia(float(payload.mass), np.asarray(payload.com, dtype=float), rot)
+    return jid, frame.placement.act(in_link)
+
+
+def payload_event(model: pin.Model, payload: PayloadConfig, file: Path | None = None):
+    """The :class:`PlantEvent` that adds ``payload`` to ``model`` (the plant's own copy,
+    changed in place: the fused stepper holds that very model) at ``payload.time``."""
+    jid, added = payload_inertia(model, payload, file)
+    nominal = model.inertias[jid].copy()
+    loaded = nominal + added
+
+    def apply() -> None:
+        model.inertias[jid] = loaded
+
+    def undo() -> None:
+        model.inertias[jid] = nominal
+
+    return PlantEvent(
+        float(payload.time),
+        apply,
+        undo,
+        f"{payload.mass:g} kg payload on {payload.link} (body of {model.names[jid]})",
+    )

@@ -73,23 +73,42 @@ class ElectricRobot(Plant):
 
     (D + Jm/r^2) q_ddot = Km/r Ia - Bm/r^2 q_dot - C q_dot - G  (ABA, armature Jm/r^2)
     L Ia_dot = U - R Ia - Km/r q_dot - d
+
+
+    Joint friction on the link side (optional, default none) enters the torque fed to
+    ABA: tau = Km/r Ia - Bm/r^2 q_dot - b_v q_dot - tau_c sgn(q_dot), with sgn the
+    exact sign (``coulomb_smoothing`` = 0) or tanh(q_dot / w) for a width w > 0.
+    Viscous friction is linear and joins the motor's Bm/r^2 in the fused stepper;
+    Coulomb friction (nonzero tau_c) makes :meth:`rk4_stepper` the generic RK4.
     """
 
     extra = {"Ia": "A"}
 
-    def __init__(self, robot: Robot, motors: Motors):
+    def __init__(
+        self,
+        robot: Robot,
+        motors: Motors,
+        friction_viscous: np.ndarray | None = None,
+        friction_coulomb: np.ndarray | None = None,
+        coulomb_smoothing: float = 0.0,
+    ):
         if motors.n != robot.n:
             raise ValueError(f"{motors.n} motors for {robot.n} joints")
         self.robot = robot
         self.motors = motors
         self.n = robot.n
         # The plant owns a copy of the model: the armature is a property of the
-        # motors, not of the URDF.
+        # motors, not of the URDF (and a payload event changes this copy only).
         self.model = pin.Model(robot.model)
         self.model.armature = motors.armature.copy()
         self.data = self.model.createData()
         self._kt = motors.torque_constant
         self._b = motors.joint_damping
+        if friction_viscous is not None and np.any(friction_viscous):
+            self._b = self._b + np.asarray(friction_viscous, dtype=float)  # [N m s/rad]
+        tau_c = None if friction_coulomb is None else np.asarray(friction_coulomb, dtype=float)
+        self.coulomb = tau_c if tau_c is not None and tau_c.any() else None  # [N m | N]
+        self.coulomb_smoothing = float(coulomb_smoothing)  # [rad/s | m/s], 0: exact sign
         self._R = motors.R
         self._invL = 1.0 / motors.L
         self.A, self.B, self.T = self._linear_parts()
@@ -119,9 +138,18 @@ class ElectricRobot(Plant):
     def derivative(self, t, x, U, d):
         return self.derivative_into(t, x, U, d, np.empty(3 * self.n))
 
+    def coulomb_torque(self, q_dot: np.ndarray) -> np.ndarray:
+        """tau_c sgn(q_dot) [N m | N] (zero without Coulomb friction)."""
+        if self.coulomb is None:
+            return np.zeros(self.n)
+        w = self.coulomb_smoothing
+        return self.coulomb * (np.tanh(q_dot / w) if w > 0 else np.sign(q_dot))
+
     def derivative_into(self, t, x, U, d, out):
         n = self.n
         self.T.dot(x, out=self._tau)
+        if self.coulomb is not None:
+            self._tau -= self.coulomb_torque(x[n : 2 * n])
         a = pin.aba(self.model, self.data, self.robot.pin_q(x[:n]), x[n : 2 * n], self._tau)
         self.A.dot(x, out=out)
         out[n : 2 * n] = a
@@ -131,8 +159,9 @@ class ElectricRobot(Plant):
     def rk4_stepper(self, x0: np.ndarray, h: float, disturbance):
         """The fused :class:`~voltage_asmc.integrators.SemiLinearRK4` (one ABA call and two
         small matrix-vector products per stage); the generic RK4 for continuous joints,
-        whose Pinocchio configuration (cos, sin) is not a view of q."""
-        if self.robot.has_continuous:
+        whose Pinocchio configuration (cos, sin) is not a view of q, and with Coulomb
+        friction (not linear in x)."""
+        if self.robot.has_continuous or self.coulomb is not None:
             return super().rk4_stepper(x0, h, disturbance)
         aba = (pin.aba, self.model, self.data)
         return SemiLinearRK4(self.A, self.B, self.T, self.n, aba, x0, h, disturbance)

@@ -17,8 +17,8 @@ reference, the logged d) are evaluated vectorised.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,10 +28,11 @@ from .disturbance import Disturbance, make_disturbance
 from .errors import ConfigError, SimulationError
 from .metrics import compute_metrics
 from .motor import Motors
-from .perturbation import plant_robot
+from .perturbation import PlantEvent, payload_event, plant_robot
 from .plant import ElectricRobot, Plant
 from .result import Result
 from .robot import Robot
+from .sensors import Sensors, make_sensors
 from .trajectory import make_trajectory
 
 Progress = Callable[[int, int], None]
@@ -49,6 +50,10 @@ class Setup:
     trajectory: Callable
     disturbance: Disturbance
     x0: np.ndarray
+    #: what the controller measures (None: the plant's q, q_dot; ``sensors:``)
+    sensors: Sensors | None = None
+    #: plant changes during the run (``plant.payload``)
+    events: list[PlantEvent] = field(default_factory=list)
 
 
 def build(config: Config, robot: Robot | None = None) -> Setup:
@@ -74,9 +79,22 @@ def build(config: Config, robot: Robot | None = None) -> Setup:
         raise exc.with_file(src) if src else exc from None
     _check_limits(robot, traj, q0, src)
     # the plant simulates the robot as changed by the 'plant:' section
-    plant = ElectricRobot(plant_robot(robot, config.plant, src), motors)
+    pc = config.plant
+    try:
+        plant = ElectricRobot(
+            plant_robot(robot, pc, src),
+            motors,
+            per_joint(pc.friction_viscous, n, "plant.friction_viscous", file=src),
+            per_joint(pc.friction_coulomb, n, "plant.friction_coulomb", file=src),
+            pc.coulomb_smoothing,
+        )
+        events = [payload_event(plant.model, pc.payload, src)] if pc.payload else []
+        Ts = config.simulation.control_period
+        sensors = make_sensors(config.sensors, [j.type for j in robot.joints], Ts, src)
+    except ConfigError as exc:
+        raise exc.with_file(src) if src else exc from None
     x0 = plant.initial_state(q0, v0, {"Ia": i0})
-    return Setup(config, robot, motors, plant, controller, traj, dist, x0)
+    return Setup(config, robot, motors, plant, controller, traj, dist, x0, sensors, events)
 
 
 def _check_limits(robot: Robot, traj, q0: np.ndarray, src) -> None:
@@ -114,10 +132,22 @@ def run_loop(
     joint_names: list[str] | None = None,
     progress: Progress | None = None,
     log_every: int = 1,
+    sensors: Sensors | None = None,
+    delay_samples: int = 0,
+    events: Sequence[PlantEvent] = (),
 ) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
     """Run the sampled closed loop on any :class:`Plant`.
 
     The control samples k = 0, log_every, 2 log_every, ... and the last one are logged.
+
+    Options beyond the paper (defaults: none of them):
+        sensors: the controller sees ``sensors.measure(q, q_dot)`` instead of the
+            plant's q, q_dot (logged as q_meas, q_dot_meas).
+        delay_samples: D >= 0; the command computed at t_k is applied (clipped) on
+            [t_{k+D}, t_{k+D+1}) (Remark 1); U = 0 before the first one arrives.
+        events: plant changes, each applied at the first control sample t_k >= its
+            time, before the controller reads that sample; undone first, so a run
+            always starts on the nominal plant.
 
     Returns (t, signals, rk4_steps); signals has q, q_dot, the plant's extra
     states, q_d, q_d_dot, q_d_ddot, U_cmd, U, d and the controller's logged states.
@@ -140,6 +170,19 @@ def run_loop(
     U_cmd_log, U_log = np.empty((rows, n)), np.empty((rows, n))
     ctrl_log: dict[str, np.ndarray] = {}
     reserved = {"q", "q_dot", *plant.extra, "q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d"}
+    reserved |= {"q_meas", "q_dot_meas"}
+    meas_log = np.empty((rows, 2 * n)) if sensors is not None else None
+    if sensors is not None:
+        sensors.reset()
+    # the FIFO of commands in flight: slot k % D holds the command of t_{k-D} (zero at first)
+    fifo = np.zeros((delay_samples, n)) if delay_samples > 0 else None
+    U_sat = np.zeros(n)
+    for ev in reversed(list(events)):
+        ev.undo()
+    pending = sorted(events, key=lambda ev: ev.time)
+    event_k = [int(np.ceil(ev.time / control_period - 1e-9)) for ev in pending]
+    next_event = event_k[0] if pending else -1
+    e = 0
 
     stepper = plant.rk4_stepper(np.asarray(x0, dtype=float), h, disturbance)
     x = stepper.x  # live view of the state, advanced in place
@@ -162,21 +205,39 @@ def run_loop(
         if j == 0:
             rq, rqd, rqdd, rqddd = trajectory(np.arange(k, min(k + block, N + 1)) * control_period)
         ref = Reference(rq[j], rqd[j], rqdd[j], rqddd[j])
-        qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
+        while k == next_event:  # a plant change takes effect from this sample on
+            pending[e].apply()
+            e += 1
+            next_event = event_k[e] if e < len(pending) else -1
+        if sensors is None:
+            qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
+            q_m, v_m = qv[:n], qv[n:]
+        else:
+            q_m, v_m = sensors.measure(x[:n], x[n : 2 * n])
         acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
-        U_cmd = np.asarray(controller.compute(t, qv[:n], qv[n:], ref, acc), dtype=float)
+        U_cmd = np.asarray(controller.compute(t, q_m, v_m, ref, acc), dtype=float)
         if U_cmd.shape != shape:
             raise SimulationError(
                 f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
                 t,
             )
-        np.minimum(U_cmd, U_hi, out=U)  # |U| <= U_max (np.clip, without its overhead)
-        np.maximum(U, U_lo, out=U)
+        if fifo is None:
+            np.minimum(U_cmd, U_hi, out=U)  # |U| <= U_max (np.clip, without its overhead)
+            np.maximum(U, U_lo, out=U)
+        else:
+            np.minimum(U_cmd, U_hi, out=U_sat)
+            np.maximum(U_sat, U_lo, out=U_sat)
+            slot = fifo[k % delay_samples]
+            U[:] = slot  # the command of t_{k-D}
+            slot[:] = U_sat
 
         if k == next_logged:
             state_log[r] = x
             U_cmd_log[r] = U_cmd
             U_log[r] = U
+            if meas_log is not None:
+                meas_log[r, :n] = q_m
+                meas_log[r, n:] = v_m
             for name, val in controller.log_values().items():
                 try:
                     ctrl_log[name][r] = val
@@ -208,6 +269,8 @@ def run_loop(
         log[name] = state_log[:, (2 + i) * n : (3 + i) * n]
     q_d, q_d_dot, q_d_ddot, _ = trajectory(t_log)
     log.update(q_d=q_d, q_d_dot=q_d_dot, q_d_ddot=q_d_ddot, U_cmd=U_cmd_log, U=U_log)
+    if meas_log is not None:
+        log.update(q_meas=meas_log[:, :n], q_dot_meas=meas_log[:, n:])
     log["d"] = disturbance(t_log)
     log.update(ctrl_log)
     return t_log, log, N * sub
@@ -243,6 +306,8 @@ def _units(result_signals, robot_units: list[str], plant: Plant, controller: Con
         "U_cmd": ["V"] * len(qu),
         "U": ["V"] * len(qu),
         "d": ["V"] * len(qu),
+        "q_meas": qu,
+        "q_dot_meas": [f"{u}/s" for u in qu],
     }
     for name, u in plant.extra.items():
         units[name] = [u] * len(qu)
@@ -269,6 +334,9 @@ def _run_setup(setup: Setup, progress: Progress | None):
         joint_names=setup.robot.names,
         progress=progress,
         log_every=sim.log_every,
+        sensors=setup.sensors,
+        delay_samples=sim.delay_samples,
+        events=setup.events,
     )
 
 
