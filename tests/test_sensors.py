@@ -6,10 +6,10 @@ Bounds checked:
 * filtered difference, f = A sin(w t): in steady state the estimate is
   A |H| sin(w t + arg H), H(z) = (1 - z^-1) / Ts (1 - a) / (1 - a z^-1), a = e^(-Ts/tau),
   z = e^(j w Ts) (exact); and H approaches the continuous low-pass of the derivative,
-  j w / (1 + j w tau'), with the backward difference's half-sample lag w Ts / 2 and the
-  discrete low-pass's effective time constant tau' = tau - Ts/2 + O(Ts^2) (exact forms
-  in the test): |H| = w / sqrt(1 + (w tau')^2) (1 + O((w Ts)^2)),
-  arg H = pi/2 - atan(w tau') - w Ts / 2 + O((w Ts)^2).
+  j w / (1 + j w tau), with the backward difference's half-sample lag w Ts / 2:
+  |H| = w / sqrt(1 + (w tau)^2) (1 + O((w Ts)^2)),
+  arg H = pi/2 - atan(w (tau - Ts/2)) - w Ts / 2 + O((w Ts)^2) (exact effective time
+  constants in the test).
 * Levant's first-order differentiator (Levant 1998, 2003): after convergence,
   |x1 - f'| <= mu L Ts without noise (sampling Ts) and <= mu' sqrt(eps L) with noise
   |n| <= eps; the constants are not given in closed form, so the test checks the order
@@ -121,15 +121,15 @@ def test_filtered_difference_matches_its_frequency_response(omega, tau):
     expected = A * abs(H) * np.sin(omega * t + np.angle(H))
     np.testing.assert_allclose(y[steady], expected[steady], rtol=0, atol=1e-10 * A * omega)
     # the discrete response is the continuous low-pass of the derivative within O((w Ts)^2),
-    # with the discrete low-pass's effective time constants (both tau - Ts/2 + O(Ts^2)):
+    # with the discrete low-pass's effective time constants (tau and tau - Ts/2, + O(Ts^2)):
     # |1 - a z^-1|^2 = (1 - a)^2 (1 + (w tau_g)^2) + O(w^4 Ts^4), tau_g = sqrt(a) Ts / (1 - a),
     # arg(1 - a z^-1) = atan(w tau_p) + O((w Ts)^2), tau_p = a Ts / (1 - a); the backward
     # difference is w (1 - (w Ts)^2 / 24 + ...) with phase pi/2 - w Ts / 2.
     wT = omega * Ts
     a = np.exp(-Ts / tau)
     tau_g, tau_p = np.sqrt(a) * Ts / (1 - a), a * Ts / (1 - a)
-    for tau_eff in (tau_g, tau_p):
-        assert abs(tau_eff - (tau - Ts / 2)) <= Ts**2 / tau
+    assert abs(tau_g - tau) <= Ts**2 / tau  # Ts / (2 sinh(Ts / 2 tau))
+    assert abs(tau_p - (tau - Ts / 2)) <= Ts**2 / tau  # Ts / (exp(Ts / tau) - 1)
     gain = omega / np.sqrt(1 + (omega * tau_g) ** 2)
     phase = np.pi / 2 - np.arctan(omega * tau_p) - wT / 2
     assert abs(abs(H) / gain - 1) <= wT**2 / 20  # the difference's own -(w Ts)^2 / 24
