@@ -218,8 +218,9 @@ def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
     assert np.abs(qm - q)[:, :2].max() > count[0] / 2  # the noise shows
     # the controller's sliding variable is built from the measurements (eq. 9 with lambda = 10)
     e, e_dot = res["q_d"] - qm, res["q_d_dot"] - res["q_dot_meas"]
-    if "s" in res.signals:
-        np.testing.assert_allclose(res["s"], e_dot + 10.0 * e, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(res["s"], e_dot + 10.0 * e, rtol=1e-12, atol=1e-12)
+    e_true = res["q_d"] - q  # (and not from the plant's q)
+    assert np.abs(res["s"] - (res["q_d_dot"] - res["q_dot"] + 10.0 * e_true)).max() > 1e-4
     rms = np.sqrt(np.mean((res["q_d"] - q) ** 2, axis=0))
     np.testing.assert_allclose(res.metrics["rms_error"], rms, rtol=1e-12)
     assert res.units["q_dot_meas"] == ["rad/s", "rad/s", "m/s"]

@@ -12,6 +12,12 @@ The plant is advanced in place by its ``rk4_stepper`` (for the ElectricRobot a
 fused RK4 with one ABA call and two small matrix-vector products per stage);
 the controller is evaluated once per control period; time-only signals (the
 reference, the logged d) are evaluated vectorised.
+
+Beyond the paper (each off by default, and then costing one test per sample):
+the controller may read the plant through a sensor model (``sensors:``,
+:mod:`voltage_asmc.sensors`), its voltage may reach the plant
+``simulation.input_delay`` later (a FIFO of commands, Remark 1), and the plant may
+change at a control sample (``plant.payload``, :class:`~voltage_asmc.perturbation.PlantEvent`).
 """
 
 from __future__ import annotations
