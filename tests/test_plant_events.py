@@ -126,6 +126,20 @@ def test_bad_payload_link_names_the_field(payload, match):
         va.load_config(SCARA, {"plant.payload": {"link": "link3", "mass": -1.0}})
 
 
+@pytest.mark.parametrize(
+    ("inertia", "field"),
+    [
+        ([1.0, -1.0, 1.0], "plant.payload.inertia"),
+        ([0.1, 2.0, 0.0, 0.1, 0.0, 0.1], "plant.payload.inertia"),
+    ],
+)
+def test_payload_inertia_must_be_positive_semidefinite(inertia, field):
+    payload = {"link": "link3", "mass": 1.0, "inertia": inertia}
+    with pytest.raises(ConfigError, match="positive semi-definite") as info:
+        va.build(va.load_config(SCARA, {"plant.payload": payload}))
+    assert info.value.field == field
+
+
 # ----------------------------------------------------------------------- friction
 
 

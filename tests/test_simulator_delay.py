@@ -107,4 +107,4 @@ def test_delay_must_be_a_nonnegative_multiple_of_the_control_period(delay, match
     with pytest.raises(ConfigError, match=match) as info:
         va.load_config(CONFIG, {"simulation.input_delay": delay})
     assert str(CONFIG.resolve()) in str(info.value)
-    assert info.value.field.startswith("simulation")
+    assert info.value.field == "simulation.input_delay"

@@ -27,6 +27,7 @@ from pydantic import (
     ConfigDict,
     Field,
     ValidationError,
+    ValidationInfo,
     field_validator,
     model_validator,
 )
@@ -162,13 +163,21 @@ class SimulationConfig(_Section):
             )
         if self.duration < self.control_period:
             raise ValueError("duration must be at least one control_period")
-        delay = self.input_delay / self.control_period
+        return self
+
+    @field_validator("input_delay")
+    @classmethod
+    def _delay_in_periods(cls, value: float, info: ValidationInfo) -> float:
+        period = info.data.get("control_period")
+        if period is None:  # control_period itself is invalid (reported on its own)
+            return value
+        delay = value / period
         if abs(delay - round(delay)) > 1e-9 * max(1.0, delay):
             raise ValueError(
-                f"input_delay ({self.input_delay:g} s) must be a multiple of control_period "
-                f"({self.control_period:g} s), e.g. {round(delay) * self.control_period:g} s"
+                f"input_delay ({value:g} s) must be a multiple of control_period "
+                f"({period:g} s), e.g. {max(1, round(delay)) * period:g} s"
             )
-        return self
+        return value
 
     @property
     def delay_samples(self) -> int:

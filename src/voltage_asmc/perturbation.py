@@ -118,6 +118,13 @@ def payload_inertia(model: pin.Model, payload: PayloadConfig, file: Path | None 
     else:  # URDF order ixx, ixy, ixz, iyy, iyz, izz
         ixx, ixy, ixz, iyy, iyz, izz = inertia
         rot = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+    if np.linalg.eigvalsh(rot).min() < -1e-12 * max(1.0, np.abs(rot).max()):
+        raise ConfigError(
+            f"the payload's rotational inertia {inertia.tolist()} is not positive "
+            f"semi-definite (principal values must be >= 0)",
+            "plant.payload.inertia",
+            file,
+        )
     in_link = pin.Inertia(float(payload.mass), np.asarray(payload.com, dtype=float), rot)
     return jid, frame.placement.act(in_link)
 
