@@ -257,3 +257,19 @@ def test_default_plant_keeps_the_fused_stepper_and_its_matrices():
     np.testing.assert_array_equal(plant._b, plant.motors.joint_damping)
     dist = make_disturbance(NoDisturbance(type="none"), 3)
     assert isinstance(plant.rk4_stepper(np.zeros(9), 5e-4, dist), SemiLinearRK4)
+
+
+def test_payload_on_a_frame_link_is_expressed_in_its_joint_frame():
+    """tool0 sits at (0, 0, -0.15) of link3 (fixed joint, merged into link3's body): a
+    payload at tool0's origin is the same spatial inertia as one at that point of link3."""
+    inertia = [1e-3, 2e-3, 3e-3]
+    models = []
+    for link, com in (("tool0", [0.0, 0.0, 0.0]), ("link3", [0.0, 0.0, -0.15])):
+        payload = {"link": link, "mass": 1.3, "com": com, "inertia": inertia}
+        setup = va.build(va.load_config(SCARA, {"plant.payload": payload}))
+        setup.events[0].apply()
+        models.append(setup.plant.model.inertias[3])
+    a, b = models
+    np.testing.assert_allclose(a.matrix(), b.matrix(), rtol=1e-14, atol=1e-14)
+    assert a.mass == pytest.approx(0.263 + 1.3, rel=1e-14)
+    np.testing.assert_allclose(a.lever, [0, 0, -0.15 * 1.3 / (0.263 + 1.3)], atol=1e-14)
