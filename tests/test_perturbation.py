@@ -17,51 +17,18 @@ Jm / r^2 on the diagonal (eq. 2 divided by r) in the plant.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from scara_model import analytic_D, urdf_params
 from voltage_asmc import ConfigError, load_config
 from voltage_asmc.simulator import build, simulate
 
 ROOT = Path(__file__).parents[1]
 SCARA = ROOT / "configs" / "scara.yaml"
-
-
-def urdf_params() -> dict[str, float]:
-    root = ET.parse(ROOT / "urdf" / "scara.urdf").getroot()
-    links = {link.get("name"): link for link in root.findall("link")}
-    joints = {joint.get("name"): joint for joint in root.findall("joint")}
-    p = {}
-    for i, name in enumerate(("link1", "link2", "link3"), start=1):
-        inertial = links[name].find("inertial")
-        p[f"m{i}"] = float(inertial.find("mass").get("value"))
-        p[f"c{i}"] = float(inertial.find("origin").get("xyz").split()[0])
-        p[f"izz{i}"] = float(inertial.find("inertia").get("izz"))
-    p["a1"] = float(joints["joint2"].find("origin").get("xyz").split()[0])
-    p["a2"] = float(joints["joint3"].find("origin").get("xyz").split()[0])
-    return p
-
-
-def analytic_D(p: dict[str, float], q: np.ndarray) -> np.ndarray:
-    alpha = (
-        p["izz1"]
-        + p["m1"] * p["c1"] ** 2
-        + p["izz2"]
-        + p["m2"] * (p["a1"] ** 2 + p["c2"] ** 2)
-        + p["izz3"]
-        + p["m3"] * (p["a1"] ** 2 + p["a2"] ** 2)
-    )
-    beta = p["a1"] * (p["m2"] * p["c2"] + p["m3"] * p["a2"])
-    delta = p["izz2"] + p["m2"] * p["c2"] ** 2 + p["izz3"] + p["m3"] * p["a2"] ** 2
-    c = np.cos(q[1])
-    return np.array(
-        [[alpha + 2 * beta * c, delta + beta * c, 0.0], [delta + beta * c, delta, 0.0],
-         [0.0, 0.0, p["m3"]]]
-    )  # fmt: skip
 
 
 def scaled(p: dict[str, float], mass: list[float], inertia: list[float]) -> dict[str, float]:

@@ -16,12 +16,12 @@ from Pinocchio.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from scara_model import analytic_D, coefficients, urdf_params
 from voltage_asmc.integrators import rk4_step
 from voltage_asmc.motor import Motors
 from voltage_asmc.plant import DoubleIntegrator, ElectricRobot
@@ -65,30 +65,13 @@ def plant(robot) -> ElectricRobot:
 
 @pytest.fixture(scope="module")
 def D_of():
-    """Analytic SCARA D(q) (see tests/test_robot.py) from the URDF's own inertials."""
-    root = ET.parse(URDF).getroot()
-    links = {link.get("name"): link.find("inertial") for link in root.findall("link")}
-    joints = {j.get("name"): j for j in root.findall("joint")}
-    m = [float(links[f"link{i}"].find("mass").get("value")) for i in (1, 2, 3)]
-    c = [float(links[f"link{i}"].find("origin").get("xyz").split()[0]) for i in (1, 2)]
-    izz = [float(links[f"link{i}"].find("inertia").get("izz")) for i in (1, 2, 3)]
-    a1 = float(joints["joint2"].find("origin").get("xyz").split()[0])
-    a2 = float(joints["joint3"].find("origin").get("xyz").split()[0])
-    alpha = (
-        izz[0] + m[0] * c[0] ** 2 + izz[1] + m[1] * (a1**2 + c[1] ** 2)
-        + izz[2] + m[2] * (a1**2 + a2**2)
-    )  # fmt: skip
-    beta = a1 * (m[1] * c[1] + m[2] * a2)
-    delta = izz[1] + m[1] * c[1] ** 2 + izz[2] + m[2] * a2**2
+    """Analytic SCARA D(q) (tests/scara_model.py) from the URDF's own inertials."""
+    p = urdf_params(URDF)
 
     def D(q):
-        c2 = np.cos(q[1])
-        return np.array(
-            [[alpha + 2 * beta * c2, delta + beta * c2, 0], [delta + beta * c2, delta, 0],
-             [0, 0, m[2]]]
-        )  # fmt: skip
+        return analytic_D(p, q)
 
-    D.m3, D.beta = m[2], beta
+    D.m3, D.beta = p["m3"], coefficients(p)[1]
     return D
 
 

@@ -25,7 +25,7 @@ import pytest
 from scipy.linalg import expm
 
 import voltage_asmc as va
-from test_perturbation import analytic_D, urdf_params
+from scara_model import analytic_D, urdf_params
 from voltage_asmc.config import MotorsConfig, NoDisturbance
 from voltage_asmc.disturbance import make_disturbance
 from voltage_asmc.errors import ConfigError

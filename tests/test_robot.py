@@ -22,17 +22,23 @@ G = dV/dq = [0, 0, -m3 g]: the holding force of joint 3 is negative.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import voltage_asmc
+from scara_model import (
+    G0,
+    analytic_Cqdot,
+    analytic_D,
+    analytic_D_dot,
+    analytic_G,
+    urdf_params,
+)
 from voltage_asmc.robot import Robot
 
 ROOT = Path(__file__).parents[1]
-G0 = 9.81
 N_STATES = 10
 
 
@@ -49,18 +55,7 @@ def robot(urdf_path) -> Robot:
 @pytest.fixture(scope="module")
 def params(urdf_path) -> dict[str, float]:
     """Masses, COM offsets, izz and lengths read from the URDF with xml.etree."""
-    root = ET.parse(urdf_path).getroot()
-    links = {link.get("name"): link for link in root.findall("link")}
-    joints = {joint.get("name"): joint for joint in root.findall("joint")}
-    p: dict[str, float] = {}
-    for i, name in enumerate(("link1", "link2", "link3"), start=1):
-        inertial = links[name].find("inertial")
-        p[f"m{i}"] = float(inertial.find("mass").get("value"))
-        p[f"c{i}"] = float(inertial.find("origin").get("xyz").split()[0])
-        p[f"izz{i}"] = float(inertial.find("inertia").get("izz"))
-    p["a1"] = float(joints["joint2"].find("origin").get("xyz").split()[0])
-    p["a2"] = float(joints["joint3"].find("origin").get("xyz").split()[0])
-    return p
+    return urdf_params(urdf_path)
 
 
 def test_urdf_numbers_are_the_papers(params):
@@ -68,50 +63,6 @@ def test_urdf_numbers_are_the_papers(params):
     got = [params[k] for k in ("m1", "m2", "m3", "a1", "a2")]
     np.testing.assert_allclose(got, [11.94, 37.973, 0.263, 0.33, 0.27], rtol=0, atol=1e-12)
     assert params["c3"] == 0.0
-
-
-def _coefficients(p):
-    alpha = (
-        p["izz1"]
-        + p["m1"] * p["c1"] ** 2
-        + p["izz2"]
-        + p["m2"] * (p["a1"] ** 2 + p["c2"] ** 2)
-        + p["izz3"]
-        + p["m3"] * (p["a1"] ** 2 + p["a2"] ** 2)
-    )
-    beta = p["a1"] * (p["m2"] * p["c2"] + p["m3"] * p["a2"])
-    delta = p["izz2"] + p["m2"] * p["c2"] ** 2 + p["izz3"] + p["m3"] * p["a2"] ** 2
-    return alpha, beta, delta
-
-
-def analytic_D(p, q):
-    alpha, beta, delta = _coefficients(p)
-    c2 = np.cos(q[1])
-    return np.array(
-        [
-            [alpha + 2 * beta * c2, delta + beta * c2, 0.0],
-            [delta + beta * c2, delta, 0.0],
-            [0.0, 0.0, p["m3"]],
-        ]
-    )
-
-
-def analytic_D_dot(p, q, q_dot):
-    """dD/dt = dD/dq2 * q2_dot."""
-    _, beta, _ = _coefficients(p)
-    s = -beta * np.sin(q[1]) * q_dot[1]
-    return np.array([[2 * s, s, 0.0], [s, 0.0, 0.0], [0.0, 0.0, 0.0]])
-
-
-def analytic_Cqdot(p, q, q_dot):
-    _, beta, _ = _coefficients(p)
-    h = beta * np.sin(q[1])
-    q1d, q2d, _ = q_dot
-    return np.array([-h * (2 * q1d * q2d + q2d**2), h * q1d**2, 0.0])
-
-
-def analytic_G(p):
-    return np.array([0.0, 0.0, -p["m3"] * G0])
 
 
 def random_state(seed: int) -> tuple[np.ndarray, np.ndarray]:
