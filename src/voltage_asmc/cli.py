@@ -39,6 +39,11 @@ SetOption = Annotated[
     ),
 ]
 
+FormatOption = Annotated[str, typer.Option("--format", help="Figure file format: png, svg or pdf.")]
+FpsOption = Annotated[
+    float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+]
+
 
 def metrics_table(metrics: dict, title: str | None = None) -> Table:
     """Per-joint metrics as a rich table (rows: metrics, columns: joints)."""
@@ -73,18 +78,14 @@ def simulate(
         Path | None, typer.Option("--out", help="Result folder (default: output.dir of the config)")
     ] = None,
     overrides: SetOption = None,
-    fmt: Annotated[
-        str, typer.Option("--format", help="Figure file format: png, svg or pdf.")
-    ] = "png",
+    fmt: FormatOption = "png",
     no_plots: Annotated[
         bool, typer.Option("--no-plots", help="Do not write DIR/figures/.")
     ] = False,
     no_html: Annotated[
         bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
     ] = False,
-    fps: Annotated[
-        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
-    ] = 30.0,
+    fps: FpsOption = 30.0,
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
     metrics.json, figures/ and animation.html."""
@@ -135,9 +136,7 @@ def compare(
         typer.Option("--out", help="Output folder (default: <output.dir>-compare)"),
     ] = None,
     overrides: SetOption = None,
-    fmt: Annotated[
-        str, typer.Option("--format", help="Figure file format: png, svg or pdf.")
-    ] = "png",
+    fmt: FormatOption = "png",
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
@@ -178,9 +177,7 @@ def animate(
     out_file: Annotated[
         Path | None, typer.Option("--out", help="HTML file (default: RESULT_DIR/animation.html)")
     ] = None,
-    fps: Annotated[
-        float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
-    ] = 30.0,
+    fps: FpsOption = 30.0,
 ) -> None:
     """Make the HTML animation again from saved results, without simulating."""
     from .animation import write_animation
