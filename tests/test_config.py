@@ -139,3 +139,17 @@ def test_per_joint_wrong_length():
 def test_override_through_a_value_is_an_error():
     with pytest.raises(va.ConfigError, match="is a value, not a section"):
         apply_overrides({"motors": {"R": 1}}, ["motors.R.x=2"])
+
+
+def test_type_only_controller_block_takes_the_controllers_section(scara_config):
+    """controller={type: smc} runs the config's controllers.smc gains (lambda 10, Gamma 10)."""
+    import voltage_asmc.controllers.smc  # noqa: F401  (registers smc)
+
+    cfg = va.load_config(scara_config, ["controller={type: smc}", "controllers.smc.gamma=7"])
+    assert cfg.controller_params().gamma == 7.0
+
+
+def test_switching_type_with_other_gains_says_how(scara_config):
+    with pytest.raises(va.ConfigError, match=r"controller=\{type: dsmc\}") as info:
+        va.load_config(scara_config, ["controller.type=dsmc"])
+    assert info.value.field == "controller.lambda"

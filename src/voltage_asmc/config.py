@@ -480,10 +480,27 @@ class Config(_Section):
         return value
 
     def controller_params(self) -> BaseModel:
-        """The active controller's validated parameter model."""
+        """The active controller's validated parameter model.
+
+        A ``controller:`` block with a type and no gains takes the gains of
+        ``controllers.<type>`` when the config has that block (so
+        ``--set "controller={type: dsmc}"`` runs the config's DSMC).
+        """
         from .controllers import params_for
 
-        return params_for(self.controller, field="controller", file=self.source)
+        if not self.controller.model_extra and self.controller.type in self.controllers:
+            return self.gains_for(self.controller.type)
+        try:
+            return params_for(self.controller, field="controller", file=self.source)
+        except ConfigError as exc:
+            if "unknown key" not in exc.reason:
+                raise
+            hint = (
+                f". The controller: block holds gains of another controller? Replace the whole "
+                f'block, e.g. --set "controller={{type: {self.controller.type}}}" (its gains then '
+                f"come from controllers.{self.controller.type} or its defaults)."
+            )
+            raise ConfigError(exc.reason + hint, exc.field, exc.file) from None
 
     def gains_for(self, name: str) -> BaseModel:
         """Validated gains of controller ``name`` for ``compare``.
@@ -641,7 +658,7 @@ def _allowed_keys(model: type[BaseModel]) -> list[str]:
 def unknown_key_message(key: str, allowed: list[str]) -> str:
     """'unknown key X; did you mean Y? allowed: ...'"""
     close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
-    hint = f"; did you mean '{close[0]}'?" if close else ""
+    hint = f"; did you mean '{close[0]}'?" if close else "."
     return f"unknown key '{key}'{hint} Allowed keys: {', '.join(allowed)}"
 
 
