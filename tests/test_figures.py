@@ -40,6 +40,18 @@ def _tags(fig) -> list[str]:
     return [ax.get_legend().get_title().get_text() for ax in fig.axes if ax.get_legend()]
 
 
+#: the figures of one ASMC run, in the order result_figures returns them
+ASMC_FIGURES = [
+    "reference",
+    "disturbance",
+    "errors",
+    "voltages",
+    "legendre",
+    "estimator",
+    "states",
+]
+
+
 @pytest.fixture(scope="module")
 def scara():
     return va.simulate(va.load_config(ROOT / "configs/scara.yaml", SHORT))
@@ -55,15 +67,7 @@ def scara_slow():
 
 def test_asmc_run_has_the_papers_figures(scara):
     figs = result_figures(scara)
-    assert list(figs) == [
-        "reference",
-        "disturbance",
-        "errors",
-        "voltages",
-        "legendre",
-        "estimator",
-        "states",
-    ]
+    assert list(figs) == ASMC_FIGURES
     joints = scara.joint_names  # joint1, joint2 revolute [rad]; joint3 prismatic [m]
 
     # Fig. 2: one axis per unit, lines labelled with the joints.
@@ -268,18 +272,7 @@ def test_simulate_command_writes_figures_and_animation(tmp_path):
     args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.5"]
     assert main([*args, "--out", str(tmp_path / "a"), "--fps", "4", "--format", "svg"]) == 0
     figs = sorted(p.name for p in (tmp_path / "a" / "figures").iterdir())
-    assert figs == sorted(
-        f"{n}.svg"
-        for n in [
-            "reference",
-            "disturbance",
-            "errors",
-            "voltages",
-            "legendre",
-            "estimator",
-            "states",
-        ]
-    )
+    assert figs == sorted(f"{n}.svg" for n in ASMC_FIGURES)
     assert (tmp_path / "a" / "animation.html").stat().st_size > 100_000
 
     assert main([*args, "--out", str(tmp_path / "c"), "--no-plots", "--no-html"]) == 0
