@@ -41,9 +41,9 @@ import pinocchio as pin
 from scipy.integrate import solve_ivp
 
 import voltage_asmc as va
-import voltage_asmc.plant as plant_module
+import voltage_asmc.model.plant as plant_module
 from voltage_asmc.controllers import Reference
-from voltage_asmc.simulator import build
+from voltage_asmc.sim.simulator import build
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = [ROOT / "configs" / "scara.yaml", ROOT / "configs" / "ur5.yaml"]
@@ -62,7 +62,7 @@ TARGETS = {
 
 
 class _RecordingPin:
-    """Stands in for the ``pinocchio`` module inside voltage_asmc.plant during one run:
+    """Stands in for the ``pinocchio`` module inside voltage_asmc.model.plant during one run:
     every Pinocchio function called there is recorded (copies of its array arguments)
     and forwarded."""
 

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import yaml
 
-from voltage_asmc.sweep import run_sweep
+from voltage_asmc.studies.sweep import run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
 

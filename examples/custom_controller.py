@@ -19,7 +19,7 @@ import numpy as np
 import voltage_asmc as va
 from voltage_asmc.config import PerJointNonNegative
 from voltage_asmc.controllers import Controller, ControllerParams, register
-from voltage_asmc.figures import compare_figures
+from voltage_asmc.results.figures import compare_figures
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 QUICK = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]

@@ -14,9 +14,9 @@ import argparse
 from pathlib import Path
 
 import voltage_asmc as va
-from voltage_asmc.animation import write_animation
 from voltage_asmc.controllers import available
-from voltage_asmc.figures import compare_figures, write_figures
+from voltage_asmc.results.animation import write_animation
+from voltage_asmc.results.figures import compare_figures, write_figures
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 QUICK = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]

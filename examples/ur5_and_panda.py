@@ -14,8 +14,8 @@ import argparse
 from pathlib import Path
 
 import voltage_asmc as va
-from voltage_asmc.animation import write_animation
-from voltage_asmc.figures import write_figures
+from voltage_asmc.results.animation import write_animation
+from voltage_asmc.results.figures import write_figures
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 

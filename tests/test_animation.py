@@ -24,13 +24,13 @@ import pytest
 import umsgpack
 
 import voltage_asmc as va
-from voltage_asmc.animation import (
+from voltage_asmc.errors import ConfigError
+from voltage_asmc.results.animation import (
     camera_pose,
     subsample,
     visual_model,
     write_animation,
 )
-from voltage_asmc.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = Path("/usr/bin/chromium")
@@ -336,7 +336,7 @@ def test_check_fails_on_a_page_without_the_robot(browser, pages, tmp_path):
 def test_interrupted_export_leaves_nothing(tmp_path, monkeypatch):
     """Ctrl-C while the page is being built: simulate writes no result folder
     (all files go to a temporary folder first) and no process is left."""
-    import voltage_asmc.animation as animation
+    import voltage_asmc.results.animation as animation
     from voltage_asmc.cli import main
 
     def interrupted(*args, **kwargs):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from numpy.polynomial import legendre as npleg
 
-from voltage_asmc.basis import BASES, Legendre, legendre, make_basis
+from voltage_asmc.controllers.basis import BASES, Legendre, legendre, make_basis
 
 XS = np.concatenate(([-1.0, -0.5, 0.0, 0.5, 1.0], np.linspace(-1, 1, 41)[1::2]))
 
@@ -91,7 +91,7 @@ def test_chebyshev_recurrence_matches_numpy(m):
     """T_{i+1} = 2 x T_i - T_{i-1} against numpy.polynomial.chebyshev.chebval."""
     from numpy.polynomial import chebyshev as C
 
-    from voltage_asmc.basis import chebyshev
+    from voltage_asmc.controllers.basis import chebyshev
 
     for x in np.linspace(-1, 1, 25):
         expected = [C.chebval(x, np.eye(m + 1)[i]) for i in range(m + 1)]
@@ -100,7 +100,7 @@ def test_chebyshev_recurrence_matches_numpy(m):
 
 def test_chebyshev_closed_form_cos():
     """T_i(cos a) = cos(i a)."""
-    from voltage_asmc.basis import chebyshev
+    from voltage_asmc.controllers.basis import chebyshev
 
     a = 0.7
     np.testing.assert_allclose(chebyshev(np.cos(a), 6), np.cos(np.arange(7) * a), atol=1e-13)
@@ -109,7 +109,7 @@ def test_chebyshev_closed_form_cos():
 @pytest.mark.parametrize("harmonics", [0, 1, 3])
 def test_fourier_basis_closed_form(harmonics):
     """Psi = [1, cos(k w t), sin(k w t)] for k = 1..m; orthogonal over one period."""
-    from voltage_asmc.basis import Fourier
+    from voltage_asmc.controllers.basis import Fourier
 
     w = np.pi / 14
     b = Fourier(harmonics, w)

@@ -20,14 +20,14 @@ import yaml
 
 import voltage_asmc as va
 from voltage_asmc.cli import main
-from voltage_asmc.compare import (
+from voltage_asmc.errors import ConfigError
+from voltage_asmc.results.metrics import METRICS
+from voltage_asmc.studies.compare import (
     comparison_markdown,
     comparison_rows,
     parse_controllers,
     run_comparison,
 )
-from voltage_asmc.errors import ConfigError
-from voltage_asmc.metrics import METRICS
 
 ROOT = Path(__file__).parents[1]
 SCARA = ROOT / "configs" / "scara.yaml"

@@ -15,7 +15,7 @@ import pytest
 
 from voltage_asmc import ConfigError
 from voltage_asmc import config as C
-from voltage_asmc.disturbance import Disturbance, Pulse, Sine, Step, make_disturbance
+from voltage_asmc.signals.disturbance import Disturbance, Pulse, Sine, Step, make_disturbance
 
 # exactly representable times, so that the edges are tested exactly
 AMP = np.array([2.0, -1.0, 0.5])

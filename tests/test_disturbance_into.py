@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from voltage_asmc.disturbance import Disturbance, Pulse, Sine, Step
+from voltage_asmc.signals.disturbance import Disturbance, Pulse, Sine, Step
 
 N = 3
 AMP = np.array([2.0, -1.0, 0.5])

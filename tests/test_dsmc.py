@@ -28,10 +28,10 @@ import pytest
 from voltage_asmc.controllers import ControllerContext, available, make_controller
 from voltage_asmc.controllers.base import Reference
 from voltage_asmc.controllers.dsmc import DSMCParams
-from voltage_asmc.disturbance import Disturbance, Step
-from voltage_asmc.plant import DoubleIntegrator
-from voltage_asmc.simulator import run_loop
-from voltage_asmc.trajectory import Cosine
+from voltage_asmc.model.plant import DoubleIntegrator
+from voltage_asmc.signals.disturbance import Disturbance, Step
+from voltage_asmc.signals.trajectory import Cosine
+from voltage_asmc.sim.simulator import run_loop
 
 TS = 1e-3
 N = 3

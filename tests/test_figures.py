@@ -10,7 +10,7 @@ import pytest
 import voltage_asmc as va
 from voltage_asmc.controllers import Controller, ControllerParams, register
 from voltage_asmc.errors import ConfigError
-from voltage_asmc.figures import (
+from voltage_asmc.results.figures import (
     compare_figures,
     controller_states,
     decimate,

@@ -1,4 +1,4 @@
-"""Classical RK4 (voltage_asmc.integrators.rk4_step): order-4 convergence.
+"""Classical RK4 (voltage_asmc.model.integrators.rk4_step): order-4 convergence.
 
 The plant is integrated with fixed-step RK4 (paper-notes "What the paper leaves
 open": plant integrated with fixed-step RK4). Global error O(h^4): halving the
@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from voltage_asmc.integrators import rk4_step
-from voltage_asmc.motor import Motors
-from voltage_asmc.plant import ElectricRobot
-from voltage_asmc.robot import Robot
+from voltage_asmc.model.integrators import rk4_step
+from voltage_asmc.model.motor import Motors
+from voltage_asmc.model.plant import ElectricRobot
+from voltage_asmc.model.robot import Robot
 
 ROOT = Path(__file__).parents[1]
 PAPER_MOTOR = dict(R=1.26, L=0.001, Km=0.26, Jm=2e-4, Bm=1e-3, r=0.01, U_max=40.0)

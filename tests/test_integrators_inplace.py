@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import voltage_asmc as va
-from voltage_asmc.disturbance import Disturbance, Pulse, Sine
-from voltage_asmc.integrators import RK4, SemiLinearRK4, rk4_step
-from voltage_asmc.plant import DoubleIntegrator, Plant
-from voltage_asmc.simulator import build
+from voltage_asmc.model.integrators import RK4, SemiLinearRK4, rk4_step
+from voltage_asmc.model.plant import DoubleIntegrator, Plant
+from voltage_asmc.signals.disturbance import Disturbance, Pulse, Sine
+from voltage_asmc.sim.simulator import build
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 H = 5e-4

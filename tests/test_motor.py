@@ -15,7 +15,7 @@ import pytest
 
 from voltage_asmc import ConfigError
 from voltage_asmc.config import MotorsConfig
-from voltage_asmc.motor import Motors
+from voltage_asmc.model.motor import Motors
 
 PAPER = dict(R=1.26, L=0.001, Km=0.26, Jm=2e-4, Bm=1e-3, r=0.01, U_max=40.0)
 NAMES = [f.name for f in fields(Motors)]

@@ -22,10 +22,10 @@ import numpy as np
 import pytest
 
 from scara_model import analytic_D, coefficients, urdf_params
-from voltage_asmc.integrators import rk4_step
-from voltage_asmc.motor import Motors
-from voltage_asmc.plant import DoubleIntegrator, ElectricRobot
-from voltage_asmc.robot import Robot
+from voltage_asmc.model.integrators import rk4_step
+from voltage_asmc.model.motor import Motors
+from voltage_asmc.model.plant import DoubleIntegrator, ElectricRobot
+from voltage_asmc.model.robot import Robot
 
 ROOT = Path(__file__).parents[1]
 URDF = ROOT / "urdf" / "scara.urdf"

@@ -36,7 +36,7 @@ from scara_model import (
     analytic_G,
     urdf_params,
 )
-from voltage_asmc.robot import Robot
+from voltage_asmc.model.robot import Robot
 
 ROOT = Path(__file__).parents[1]
 N_STATES = 10

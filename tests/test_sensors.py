@@ -27,7 +27,7 @@ import pytest
 import voltage_asmc as va
 from voltage_asmc.config import SensorsConfig
 from voltage_asmc.errors import ConfigError
-from voltage_asmc.sensors import (
+from voltage_asmc.signals.sensors import (
     FilteredDifference,
     LevantDifferentiator,
     make_sensors,

@@ -18,11 +18,11 @@ import voltage_asmc as va
 from voltage_asmc.config import NoDisturbance
 from voltage_asmc.controllers import Controller, ControllerContext
 from voltage_asmc.controllers.base import ControllerParams
-from voltage_asmc.disturbance import make_disturbance
 from voltage_asmc.errors import ConfigError
-from voltage_asmc.plant import DoubleIntegrator
-from voltage_asmc.simulator import run_loop
-from voltage_asmc.trajectory import Cosine
+from voltage_asmc.model.plant import DoubleIntegrator
+from voltage_asmc.signals.disturbance import make_disturbance
+from voltage_asmc.signals.trajectory import Cosine
+from voltage_asmc.sim.simulator import run_loop
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 TS = 1e-3

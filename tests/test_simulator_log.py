@@ -46,10 +46,10 @@ def test_log_every_must_be_a_positive_integer(bad):
 def test_log_every_on_the_generic_stepper_path(every):
     """run_loop on a DoubleIntegrator (generic RK4 through derivative_into): same rows kept."""
     from voltage_asmc.controllers import ControllerContext, make_controller, params_for
-    from voltage_asmc.disturbance import Disturbance
-    from voltage_asmc.plant import DoubleIntegrator
-    from voltage_asmc.simulator import run_loop
-    from voltage_asmc.trajectory import Cosine
+    from voltage_asmc.model.plant import DoubleIntegrator
+    from voltage_asmc.signals.disturbance import Disturbance
+    from voltage_asmc.signals.trajectory import Cosine
+    from voltage_asmc.sim.simulator import run_loop
 
     n = 2
     ctx = ControllerContext(n, 1e-3, np.full(n, 40.0))

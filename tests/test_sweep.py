@@ -21,7 +21,7 @@ import yaml
 from voltage_asmc import ConfigError
 from voltage_asmc.cli import main
 from voltage_asmc.controllers import REGISTRY, Controller, ControllerParams
-from voltage_asmc.sweep import load_sweep, run_data, run_sweep
+from voltage_asmc.studies.sweep import load_sweep, run_data, run_sweep
 
 ROOT = Path(__file__).parents[1]
 
@@ -366,7 +366,7 @@ def test_bad_metric_writes_nothing(tmp_path):
 
 
 def test_metric_help_names_every_metric(capsys):
-    from voltage_asmc.metrics import METRICS
+    from voltage_asmc.results.metrics import METRICS
 
     assert main(["sweep", "--help"]) == 0
     text = capsys.readouterr().out

@@ -7,7 +7,7 @@ import csv
 import pytest
 
 from voltage_asmc import ConfigError
-from voltage_asmc.sweep_table import SweepTable, csv_line
+from voltage_asmc.studies.sweep_table import SweepTable, csv_line
 
 HEADER = ["run_id", "controller.lambda", "rms_error_joint1", "status", "error", "wall_time_s"]
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from voltage_asmc.switching import make_switch
+from voltage_asmc.controllers.switching import make_switch
 
 
 def test_sign_is_the_paper_switch():
@@ -47,10 +47,10 @@ def _smc_chattering(switching: str, phi: float, d: float = 4.0, gamma: float = 1
     """
     from voltage_asmc.controllers import ControllerContext, make_controller
     from voltage_asmc.controllers.smc import SMCParams
-    from voltage_asmc.disturbance import Step
-    from voltage_asmc.plant import DoubleIntegrator
-    from voltage_asmc.simulator import run_loop
-    from voltage_asmc.trajectory import Cosine
+    from voltage_asmc.model.plant import DoubleIntegrator
+    from voltage_asmc.signals.disturbance import Step
+    from voltage_asmc.signals.trajectory import Cosine
+    from voltage_asmc.sim.simulator import run_loop
 
     n, Ts = 1, 1e-3
     plant = DoubleIntegrator(n)

@@ -15,7 +15,7 @@ import pytest
 
 from voltage_asmc import ConfigError
 from voltage_asmc.config import CosineTrajectory
-from voltage_asmc.trajectory import Cosine, make_trajectory
+from voltage_asmc.signals.trajectory import Cosine, make_trajectory
 
 
 def paper_trajectory(n: int = 3) -> Cosine:

@@ -8,15 +8,42 @@ Python API (the CLI does the same)::
     result = va.simulate(cfg)
     result.save("results/scara")
     again = va.load_result("results/scara")
+
+The studies (``run_comparison``, ``load_sweep``/``run_sweep``, ``run_tuning``) are
+imported on first use, so that ``import voltage_asmc`` stays light.
 """
 
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from . import _legacy
 from .config import Config, load_config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
-from .result import Result, load_result
-from .robot import Robot
-from .simulator import build, simulate
+from .model.robot import Robot
+from .results.result import Result, load_result
+from .sim.simulator import build, simulate
 
 __version__ = "0.1.0"
+
+_legacy.install()
+
+#: public name -> module that defines it, imported on first access
+_LAZY = {
+    "run_comparison": "studies.compare",
+    "write_comparison": "studies.compare",
+    "load_sweep": "studies.sweep",
+    "run_sweep": "studies.sweep",
+    "run_tuning": "studies.tune",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "Config",
@@ -29,5 +56,10 @@ __all__ = [
     "build",
     "load_config",
     "load_result",
+    "load_sweep",
+    "run_comparison",
+    "run_sweep",
+    "run_tuning",
     "simulate",
+    "write_comparison",
 ]

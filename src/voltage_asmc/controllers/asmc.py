@@ -23,10 +23,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..basis import BASES, make_basis
 from ..config import PerJointNonNegative, PerJointPositive
 from . import register
 from .base import Controller, Reference, SwitchingParams
+from .basis import BASES, make_basis
 
 
 class ASMCParams(SwitchingParams):

@@ -23,7 +23,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..config import per_joint
-from ..switching import Switching, make_switch
+from .switching import Switching, make_switch
 
 
 class ControllerParams(BaseModel):

@@ -16,8 +16,8 @@ import io
 import os
 from pathlib import Path
 
-from .atomic import atomic_write_text
-from .errors import ConfigError
+from ..errors import ConfigError
+from ..results.atomic import atomic_write_text
 
 
 def csv_line(values: list[str]) -> str:

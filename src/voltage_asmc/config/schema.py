@@ -33,7 +33,7 @@ from pydantic import (
     model_validator,
 )
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
@@ -241,7 +241,7 @@ class PlantConfig(_Section):
     """``plant:``: how the simulated plant differs from the robot description.
 
     Applied to the plant's copy of the Pinocchio model only
-    (:mod:`voltage_asmc.perturbation`); the controllers are model-free and do
+    (:mod:`voltage_asmc.model.perturbation`); the controllers are model-free and do
     not change. Per-link values are one per actuated joint, for the body that
     joint moves (in the reduced model, with the locked bodies merged into it).
     The defaults leave the plant exactly as described by the URDF. New plant
@@ -262,7 +262,7 @@ class PlantConfig(_Section):
 
 
 class SensorsConfig(_Section):
-    """``sensors:``: what the controller measures (:mod:`voltage_asmc.sensors`).
+    """``sensors:``: what the controller measures (:mod:`voltage_asmc.signals.sensors`).
 
     The defaults are the paper's assumption: q and q_dot measured exactly.
     """
@@ -302,7 +302,7 @@ class SensorsConfig(_Section):
 
 
 # --------------------------------------------------------------------------- tune:
-# The ``tune:`` section of ``voltage-asmc tune`` (:mod:`voltage_asmc.tune`, which
+# The ``tune:`` section of ``voltage-asmc tune`` (:mod:`voltage_asmc.studies.tune`, which
 # documents the cost). Its keys are checked by :func:`check_tune` once the
 # controller is known.
 
@@ -330,7 +330,7 @@ class TuneRange(_Section):
 
 
 class TuneWeights(_Section):
-    """Weights of the normalised cost terms (see :mod:`voltage_asmc.tune`) [-]."""
+    """Weights of the normalised cost terms (see :mod:`voltage_asmc.studies.tune`) [-]."""
 
     iae: NonNegative = 1.0
     effort: NonNegative = 0.2
@@ -390,7 +390,7 @@ def check_tune(cfg: Config) -> None:
     """Check the ``tune:`` keys against the active controller: each must be
     ``controller.<gain>`` with a numeric gain, and both ends of its range must be
     valid values of that gain. Raises :class:`ConfigError` with a did-you-mean."""
-    from .controllers import controller_class, params_for
+    from ..controllers import controller_class, params_for
 
     tune, src = cfg.tune, cfg.source
     if tune is None:
@@ -486,7 +486,7 @@ class Config(_Section):
         ``controllers.<type>`` when the config has that block (so
         ``--set "controller={type: dsmc}"`` runs the config's DSMC).
         """
-        from .controllers import params_for
+        from ..controllers import params_for
 
         if not self.controller.model_extra and self.controller.type in self.controllers:
             return self.gains_for(self.controller.type)
@@ -509,7 +509,7 @@ class Config(_Section):
         if that is the same type, else the controller's defaults (the paper's
         values). Raises :class:`ConfigError` naming ``controllers.<name>.<key>``.
         """
-        from .controllers import controller_class, params_for
+        from ..controllers import controller_class, params_for
 
         if name in self.controllers:
             block = dict(self.controllers[name] or {})

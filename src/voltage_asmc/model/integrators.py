@@ -1,11 +1,11 @@
 """Fixed-step explicit Runge-Kutta integration.
 
 * :func:`rk4_step`: one classical RK4 step of any x_dot = f(t, x) (allocating, generic).
-* :class:`RK4`: the same method advancing a :class:`~voltage_asmc.plant.Plant` in place
+* :class:`RK4`: the same method advancing a :class:`~voltage_asmc.model.plant.Plant` in place
   through its ``derivative_into``; the fallback for every plant.
 * :class:`SemiLinearRK4`: the same method for plants of the form
   x_dot = A x + B (U - d) + E a(q, q_dot, T x), with a from Pinocchio's ABA
-  (the :class:`~voltage_asmc.plant.ElectricRobot` of eqs. 1-3). All linear terms
+  (the :class:`~voltage_asmc.model.plant.ElectricRobot` of eqs. 1-3). All linear terms
   (motor electrics, gear, friction, the input) are one matrix-vector product per
   stage, and nothing is allocated besides ABA's own result.
 
@@ -14,7 +14,7 @@ Hot paths call ``ndarray.dot`` (a C method) rather than ``np.dot``, whose
 matrices itself.
 
 Both steppers evaluate the disturbance at every stage time, but reuse its last value
-while :meth:`~voltage_asmc.disturbance.Disturbance.constant_until` promises it holds.
+while :meth:`~voltage_asmc.signals.disturbance.Disturbance.constant_until` promises it holds.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 ``summary.png`` (box plots), from the rows of ``sweep.csv``.
 
 A group is one controller at one value of the other grid keys; random keys
-vary inside a group. Every metric of :data:`voltage_asmc.metrics.METRICS` is
+vary inside a group. Every metric of :data:`voltage_asmc.results.metrics.METRICS` is
 "lower is better", so the worst run of a group is the one with the largest
 value. Failed runs are counted, not averaged.
 """
@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .atomic import atomic_write_text
-from .metrics import METRICS
+from ..results.atomic import atomic_write_text
+from ..results.metrics import METRICS
 from .sweep_spec import CONTROLLER_TYPE as CONTROLLER_KEY
 
 if TYPE_CHECKING:

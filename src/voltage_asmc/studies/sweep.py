@@ -23,7 +23,7 @@ gains (:func:`run_data`). Run ``i`` is grid point ``i // samples``, sample
 
 Reproducibility: every random value is drawn up front, in the parent, from one
 ``numpy.random.Generator(PCG64(seed))``, key by key in sorted key order, all
-samples of a key in one call (:mod:`voltage_asmc.sweep_spec`, which reads and
+samples of a key in one call (:mod:`voltage_asmc.studies.sweep_spec`, which reads and
 checks the sweep file). The samples therefore depend only on the seed and the
 ``random:`` section (not on the YAML key order, the machine or the workers).
 
@@ -31,8 +31,8 @@ Engine: joblib process workers (``jobs``, default all cores) or a Dask
 distributed cluster (``scheduler``). A worker receives the base config as plain
 data plus the run's values, builds the robot itself and caches it per process;
 no Pinocchio object crosses a process boundary. The parent writes one CSV row
-per finished run (:mod:`voltage_asmc.sweep_table`) and the summary at the end
-(:mod:`voltage_asmc.sweep_summary`).
+per finished run (:mod:`voltage_asmc.studies.sweep_table`) and the summary at the end
+(:mod:`voltage_asmc.studies.sweep_summary`).
 """
 
 from __future__ import annotations
@@ -50,11 +50,11 @@ from typing import Any
 
 import yaml
 
-from .atomic import atomic_write_text
-from .config import Config, apply_overrides, config_from_dict
-from .errors import ConfigError, VoltageAsmcError
-from .metrics import METRICS
-from .robot import Robot
+from ..config import Config, apply_overrides, config_from_dict
+from ..errors import ConfigError, VoltageAsmcError
+from ..model.robot import Robot
+from ..results.atomic import atomic_write_text
+from ..results.metrics import METRICS
 from .sweep_spec import CONTROLLER_TYPE, Distribution, Run, Sweep, draw_samples, load_sweep
 
 __all__ = [
@@ -146,7 +146,7 @@ def run_one(task: Task) -> dict[str, Any]:
     Returns {run_id, status ('ok' | 'failed'), error, metrics: {column: value},
     wall_time_s} where metric columns are ``<metric>_<joint name>``.
     """
-    from .simulator import build, simulate
+    from ..sim.simulator import build, simulate
 
     start = time.perf_counter()
     metrics: dict[str, float] = {}
@@ -304,7 +304,7 @@ def run_sweep(
         jobs: local worker processes (default: all cores); ignored with ``scheduler``.
         scheduler: address of a Dask distributed scheduler, e.g. ``tcp://host:8786``.
         resume: skip the runs already in ``sweep.csv`` (else an existing one is an error).
-        metric: metric of the summary (a key of :data:`voltage_asmc.metrics.METRICS`).
+        metric: metric of the summary (a key of :data:`voltage_asmc.results.metrics.METRICS`).
 
     Raises:
         ConfigError: bad sweep file, base config, metric, or an out_dir that holds

@@ -31,8 +31,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .config import SensorsConfig, per_joint
-from .errors import ConfigError
+from ..config import SensorsConfig, per_joint
+from ..errors import ConfigError
 
 
 def quantise(q: np.ndarray, resolution: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ A plant maps (t, x, U_sat, d) to x_dot. Positions and velocities are the
 first two blocks of x for every plant. :meth:`Plant.derivative` returns a new
 array; :meth:`Plant.derivative_into` writes into a given one (the simulator's
 path), and :meth:`Plant.rk4_stepper` returns the in-place RK4 integrator the
-simulator uses (the generic :class:`~voltage_asmc.integrators.RK4` unless a plant
+simulator uses (the generic :class:`~voltage_asmc.model.integrators.RK4` unless a plant
 has a faster one).
 """
 
@@ -157,7 +157,7 @@ class ElectricRobot(Plant):
         return out
 
     def rk4_stepper(self, x0: np.ndarray, h: float, disturbance):
-        """The fused :class:`~voltage_asmc.integrators.SemiLinearRK4` (one ABA call and two
+        """The fused :class:`~voltage_asmc.model.integrators.SemiLinearRK4` (one ABA call and two
         small matrix-vector products per stage); the generic RK4 for continuous joints,
         whose Pinocchio configuration (cos, sin) is not a view of q, and with Coulomb
         friction (not linear in x)."""

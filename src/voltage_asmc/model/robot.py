@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .errors import RobotError
+from ..errors import RobotError
 
 #: Pinocchio joint short names -> our joint types.
 _JOINT_TYPES = {

@@ -15,9 +15,10 @@ reference, the logged d) are evaluated vectorised.
 
 Beyond the paper (each off by default, and then costing one test per sample):
 the controller may read the plant through a sensor model (``sensors:``,
-:mod:`voltage_asmc.sensors`), its voltage may reach the plant
+:mod:`voltage_asmc.signals.sensors`), its voltage may reach the plant
 ``simulation.input_delay`` later (a FIFO of commands, Remark 1), and the plant may
-change at a control sample (``plant.payload``, :class:`~voltage_asmc.perturbation.PlantEvent`).
+change at a control sample (``plant.payload``,
+:class:`~voltage_asmc.model.perturbation.PlantEvent`).
 """
 
 from __future__ import annotations
@@ -28,18 +29,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .config import Config, per_joint
-from .controllers import Controller, ControllerContext, Reference, make_controller
-from .disturbance import Disturbance, make_disturbance
-from .errors import ConfigError, SimulationError
-from .metrics import compute_metrics
-from .motor import Motors
-from .perturbation import PlantEvent, payload_event, plant_robot
-from .plant import ElectricRobot, Plant
-from .result import Result
-from .robot import Robot
-from .sensors import Sensors, make_sensors
-from .trajectory import make_trajectory
+from ..config import Config, per_joint
+from ..controllers import Controller, ControllerContext, Reference, make_controller
+from ..errors import ConfigError, SimulationError
+from ..model.motor import Motors
+from ..model.perturbation import PlantEvent, payload_event, plant_robot
+from ..model.plant import ElectricRobot, Plant
+from ..model.robot import Robot
+from ..results.metrics import compute_metrics
+from ..results.result import Result
+from ..signals.disturbance import Disturbance, make_disturbance
+from ..signals.sensors import Sensors, make_sensors
+from ..signals.trajectory import make_trajectory
 
 Progress = Callable[[int, int], None]
 

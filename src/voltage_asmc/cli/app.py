@@ -18,8 +18,8 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from . import __version__
-from .errors import VoltageAsmcError
+from .. import __version__
+from ..errors import VoltageAsmcError
 
 app = typer.Typer(
     add_completion=False,
@@ -47,7 +47,7 @@ FpsOption = Annotated[
 
 def metrics_table(metrics: dict, title: str | None = None) -> Table:
     """Per-joint metrics as a rich table (rows: metrics, columns: joints)."""
-    from .metrics import METRICS
+    from ..results.metrics import METRICS
 
     table = Table(title=title, show_lines=False)
     table.add_column("metric", no_wrap=True)
@@ -89,12 +89,12 @@ def simulate(
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
     metrics.json, figures/ and animation.html."""
-    from .atomic import atomic_dir
-    from .config import load_config
-    from .figures import check_format
+    from ..config import load_config
+    from ..results.atomic import atomic_dir
+    from ..results.figures import check_format
+    from ..sim.simulator import build
+    from ..sim.simulator import simulate as run
     from .progress import DelayedProgress
-    from .simulator import build
-    from .simulator import simulate as run
 
     check_format(fmt)
     cfg = load_config(config, overrides)
@@ -107,11 +107,11 @@ def simulate(
     with atomic_dir(target) as tmp:
         result.write(tmp)
         if not no_plots:
-            from .figures import write_figures
+            from ..results.figures import write_figures
 
             write_figures(result, tmp / "figures", fmt)
         if not no_html:
-            from .animation import write_animation
+            from ..results.animation import write_animation
 
             write_animation(result, tmp / "animation.html", setup.robot, fps)
     folder = Path(target).resolve()
@@ -141,9 +141,14 @@ def compare(
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
-    from .compare import default_out_dir, parse_controllers, run_comparison, write_comparison
-    from .config import load_config
-    from .figures import check_format
+    from ..config import load_config
+    from ..results.figures import check_format
+    from ..studies.compare import (
+        default_out_dir,
+        parse_controllers,
+        run_comparison,
+        write_comparison,
+    )
     from .progress import DelayedProgress
 
     check_format(fmt)
@@ -180,10 +185,10 @@ def animate(
     fps: FpsOption = 30.0,
 ) -> None:
     """Make the HTML animation again from saved results, without simulating."""
-    from .animation import write_animation
-    from .config import load_config
-    from .result import load_result
-    from .robot import Robot
+    from ..config import load_config
+    from ..model.robot import Robot
+    from ..results.animation import write_animation
+    from ..results.result import load_result
 
     result = load_result(result_dir)
     robot = Robot.from_config(load_config(result_dir / "config.yaml"))
@@ -200,8 +205,8 @@ def validate(
     """Check a config and print the robot and the resolved parameters."""
     import yaml
 
-    from .config import load_config
-    from .simulator import build
+    from ..config import load_config
+    from ..sim.simulator import build
 
     cfg = load_config(config, overrides)
     setup = build(cfg)
@@ -270,8 +275,8 @@ def sweep(
     ] = "rms_error_steady",
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
+    from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
     from .progress import DelayedProgress
-    from .sweep import SweepInterrupted, load_sweep, run_sweep
 
     sw = load_sweep(sweep_file)
     where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
@@ -343,8 +348,8 @@ def tune(
 ) -> None:
     """Tune the gains of the tune: section with Optuna; write DIR/trials.csv and
     DIR/best.yaml (the config with the best gains) and print the best cost."""
+    from ..studies.tune import TuneInterrupted, run_tuning
     from .progress import DelayedProgress
-    from .tune import TuneInterrupted, run_tuning
 
     bar = DelayedProgress("tuning", err)
     try:
@@ -387,7 +392,7 @@ def tune(
 @app.command()
 def robots() -> None:
     """List the example-robot-data robots that load as fixed-base arms."""
-    from .robot import fixed_base_robots
+    from ..model.robot import fixed_base_robots
 
     table = Table(title="example-robot-data robots (use robot: {example_robot_data: NAME})")
     table.add_column("name")

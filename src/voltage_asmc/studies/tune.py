@@ -15,7 +15,7 @@ the config's ``tune:`` section (:class:`~voltage_asmc.config.TuneConfig`)::
       penalty: 1000.0                           # cost of a failed trial
 
 The cost. A trial runs the config with its gains for ``tune.duration``; per
-joint j it measures (:mod:`voltage_asmc.metrics`)
+joint j it measures (:mod:`voltage_asmc.results.metrics`)
 
 * ``iae_j`` = integral of |e_j| dt [rad s or m s],
 * ``effort_j`` = rms(U_j) / U_max_j, the applied voltage's RMS as a share of
@@ -38,8 +38,8 @@ effort (+0.2 x 2.5). A trial that fails (the run diverges, or any other error)
 costs ``tune.penalty`` and is recorded with state ``failed`` and its error.
 
 Engine. Trials are evaluated in batches on the sweep engine
-(:func:`voltage_asmc.sweep.run_tasks`: joblib process workers or a Dask
-cluster, each trial one :func:`~voltage_asmc.sweep.run_one` task):
+(:func:`voltage_asmc.studies.sweep.run_tasks`: joblib process workers or a Dask
+cluster, each trial one :func:`~voltage_asmc.studies.sweep.run_one` task):
 ``study.ask()`` ``jobs`` trials, run them in parallel, ``study.tell()`` them in
 trial order. The sampler is ``TPESampler(seed=seed)``; as nothing depends on
 which worker finishes first, the same seed and the same ``jobs`` give the same
@@ -69,8 +69,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from .atomic import atomic_dir
-from .config import (
+from ..config import (
     Config,
     TuneConfig,
     TuneRange,
@@ -79,7 +78,8 @@ from .config import (
     config_from_dict,
     per_joint,
 )
-from .errors import ConfigError, VoltageAsmcError
+from ..errors import ConfigError, VoltageAsmcError
+from ..results.atomic import atomic_dir
 from .sweep import Task, cached_robot, connect, run_one, run_tasks
 
 TERMS = ("iae", "effort", "chattering")
@@ -117,7 +117,7 @@ class TrialCost:
 
 
 def raw_terms(metrics: dict[str, float], joints: list[str], U_max: np.ndarray) -> dict:
-    """Per-joint raw terms from :func:`~voltage_asmc.sweep.run_one` metric columns
+    """Per-joint raw terms from :func:`~voltage_asmc.studies.sweep.run_one` metric columns
     (``<metric>_<joint>``): iae [q-unit s], effort = rms_voltage / U_max [-],
     chattering [V/s]."""
     col = {m: np.array([metrics[f"{m}_{j}"] for j in joints]) for m in ("iae", "rms_voltage")}

@@ -208,7 +208,7 @@ def _u_max(result: Result) -> np.ndarray | None:
     motors = result.config.get("motors", {}) if result.config else {}
     if "U_max" not in motors:
         return None
-    from .config import per_joint
+    from ..config import per_joint
 
     return per_joint(motors["U_max"], result.n, "motors.U_max")
 
@@ -319,7 +319,7 @@ def controller_states(result: Result) -> list[str]:
     """The internal states a controller logged: the signals its class declares in
     ``logged`` (or, for a controller not registered in this process, every
     signal that is not a plant or reference one)."""
-    from .controllers import REGISTRY
+    from ..controllers import REGISTRY
 
     cls = REGISTRY.get(result.controller)
     logged = None if cls is None else set(cls.logged)
@@ -459,7 +459,7 @@ def overlay_figures(results: Mapping[str, Result]) -> dict[str, Figure]:
 
 def check_format(fmt: str) -> str:
     """``fmt`` if it is one of :data:`FORMATS`, else a :class:`ConfigError`."""
-    from .errors import ConfigError
+    from ..errors import ConfigError
 
     if fmt not in FORMATS:
         raise ConfigError(f"--format '{fmt}' is not a figure format; allowed: {', '.join(FORMATS)}")

@@ -15,7 +15,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from .config import MotorsConfig, per_joint
+from ..config import MotorsConfig, per_joint
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 Robustness studies need a plant that differs from the robot description while
 the controllers stay as they are (they are model-free: they never see D, C or
-G). :func:`plant_robot` returns a copy of a :class:`~voltage_asmc.robot.Robot`
+G). :func:`plant_robot` returns a copy of a :class:`~voltage_asmc.model.robot.Robot`
 whose Pinocchio model carries the changes of :class:`~voltage_asmc.config.PlantConfig`;
 the simulator builds the plant (eqs. 1-3) from that copy and everything else
 from the original, so nothing reaches back into the description.
@@ -16,7 +16,7 @@ redistributes the mass about the COM.
 Time-varying plant: :func:`payload_event` adds a payload's spatial inertia to the
 body of a named link at a given time (a :class:`PlantEvent` the simulator applies at
 a control sample); joint friction is a property of the plant itself
-(:class:`~voltage_asmc.plant.ElectricRobot`).
+(:class:`~voltage_asmc.model.plant.ElectricRobot`).
 """
 
 from __future__ import annotations
@@ -31,8 +31,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .config import PayloadConfig, PlantConfig, per_joint
-from .errors import ConfigError
+from ..config import PayloadConfig, PlantConfig, per_joint
+from ..errors import ConfigError
 from .robot import Robot
 
 

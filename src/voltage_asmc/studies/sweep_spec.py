@@ -1,6 +1,6 @@
 """The sweep file: its schema, the checks of its keys, the random draws, the runs.
 
-See :mod:`voltage_asmc.sweep` for the format. Reproducibility: every random
+See :mod:`voltage_asmc.studies.sweep` for the format. Reproducibility: every random
 value is drawn up front, in the parent, from one
 ``numpy.random.Generator(PCG64(seed))``, key by key in sorted key order, all
 samples of a key in one call (:func:`draw_samples`), so the samples depend only
@@ -19,7 +19,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from .config import (
+from ..config import (
     _DISTURBANCES,
     Config,
     _read_yaml,
@@ -27,7 +27,7 @@ from .config import (
     format_validation_error,
     unknown_key_message,
 )
-from .errors import ConfigError
+from ..errors import ConfigError
 
 CONTROLLER_TYPE = "controller.type"
 
@@ -101,7 +101,7 @@ class SweepSpec(_Strict):
 
 def _section_keys() -> dict[str, list[str] | None]:
     """Config section -> the keys a sweep may set in it (for typo messages)."""
-    from .controllers import REGISTRY
+    from ..controllers import REGISTRY
 
     out: dict[str, list[str]] = {}
     for name, f in Config.model_fields.items():

@@ -25,13 +25,13 @@ import io
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
-from .atomic import atomic_dir
-from .config import Config
-from .controllers import available, controller_class
-from .errors import ConfigError, SimulationError
-from .figures import compare_figures, write_figures
-from .metrics import METRICS
-from .result import Result
+from ..config import Config
+from ..controllers import available, controller_class
+from ..errors import ConfigError, SimulationError
+from ..results.atomic import atomic_dir
+from ..results.figures import compare_figures, write_figures
+from ..results.metrics import METRICS
+from ..results.result import Result
 
 #: the paper's comparison (Section V): proposed controller, eq. (32), eqs. (33)-(34)
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("asmc", "smc", "dsmc")
@@ -83,7 +83,7 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
 
 
 def _build(name: str, config: Config, base: Config):
-    from .simulator import build
+    from ..sim.simulator import build
 
     try:
         return build(config)
@@ -111,7 +111,7 @@ def run_comparison(
         ConfigError: a bad name or gain block (before anything runs).
         SimulationError: a run diverged (the message names the controller).
     """
-    from .simulator import simulate
+    from ..sim.simulator import simulate
 
     configs = controller_configs(config, parse_controllers(list(names)))
     setups = {name: _build(name, cfg, config) for name, cfg in configs.items()}

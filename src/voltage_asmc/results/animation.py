@@ -34,9 +34,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .errors import ConfigError, RobotError
+from ..errors import ConfigError, RobotError
 from .result import Result
-from .robot import Robot
+from ..model.robot import Robot
 
 #: meshcat's default perspective camera field of view [deg] (three.js PerspectiveCamera)
 _FOV_DEG = 75.0
@@ -337,7 +337,7 @@ def animation_html(result: Result, robot: Robot | None = None, fps: float = 30.0
 
 def robot_of(result: Result) -> Robot:
     """The robot of a result's resolved config."""
-    from .config import config_from_dict
+    from ..config import config_from_dict
 
     cfg = config_from_dict(dict(result.config))
     return Robot.from_config(cfg)

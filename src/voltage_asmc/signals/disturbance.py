@@ -16,8 +16,8 @@ import math
 
 import numpy as np
 
-from . import config as C
-from .config import per_joint
+from .. import config as C
+from ..config import per_joint
 
 
 class Disturbance:

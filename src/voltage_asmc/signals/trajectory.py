@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .config import CosineTrajectory, per_joint
+from ..config import CosineTrajectory, per_joint
 
 
 class Cosine:

@@ -99,7 +99,7 @@ class Result:
 
 def load_result(folder: str | Path) -> Result:
     """Read a result saved by :meth:`Result.save`."""
-    from .errors import ConfigError
+    from ..errors import ConfigError
 
     folder = Path(folder)
     needed = ["timeseries.npz", "metrics.json", "config.yaml"]
