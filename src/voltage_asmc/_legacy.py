@@ -47,6 +47,9 @@ _PREFIX = __name__.rpartition(".")[0] + "."
 class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
     """Finds ``voltage_asmc.<old>`` and loads it as the module at its new place."""
 
+    def __init__(self) -> None:
+        self._specs: dict = {}
+
     def find_spec(self, fullname, path=None, target=None):
         if not fullname.startswith(_PREFIX) or fullname[len(_PREFIX) :] not in MOVED:
             return None
@@ -57,11 +60,13 @@ class _Alias(importlib.abc.MetaPathFinder, importlib.abc.Loader):
         warnings.warn(
             f"{spec.name} is deprecated; import {new} instead", DeprecationWarning, stacklevel=2
         )
-        return importlib.import_module(new)
+        module = importlib.import_module(new)
+        self._specs[module.__name__] = module.__spec__
+        return module
 
     def exec_module(self, module):
-        # the import system stamped the alias spec on the real module: give it back its own
-        module.__spec__ = importlib.util.find_spec(module.__name__)
+        # the import system stamps the alias spec on the module it gets: give it back its own
+        module.__spec__ = self._specs[module.__name__]
 
 
 def install() -> None:
