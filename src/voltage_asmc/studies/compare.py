@@ -12,16 +12,17 @@ On disk (:func:`write_comparison`, all or nothing)::
     DIR/<controller>/      one result folder per controller, as ``simulate`` writes
     DIR/comparison.csv     one row per joint and controller, the metrics as columns
     DIR/comparison.md      the same as a Markdown table, the best value per joint in bold
+                           (:mod:`voltage_asmc.studies.compare_report`)
 
-:func:`run_comparison` returns the results as a dict name -> Result; anything
+:func:`run_comparison` runs the controllers one after the other on the studies'
+engine (:mod:`voltage_asmc.studies.engine`) and returns the results as a dict
+name -> Result; anything
 that should be added per comparison (e.g. overlay figures) belongs in
 :func:`write_comparison`, which receives that dict.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
@@ -29,15 +30,26 @@ from ..config import Config
 from ..controllers import available, controller_class
 from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
-from ..results.figures import compare_figures, write_figures
-from ..results.metrics import METRICS
+from ..results.folder import output_dir
 from ..results.result import Result
+from .compare_report import BETTER, comparison_csv, comparison_markdown, comparison_rows
+from .engine import RunRecord, Task, cached_robot, run_tasks
+
+__all__ = [
+    "BETTER",
+    "DEFAULT_CONTROLLERS",
+    "comparison_csv",
+    "comparison_markdown",
+    "comparison_rows",
+    "controller_configs",
+    "default_out_dir",
+    "parse_controllers",
+    "run_comparison",
+    "write_comparison",
+]
 
 #: the paper's comparison (Section V): proposed controller, eq. (32), eqs. (33)-(34)
 DEFAULT_CONTROLLERS: tuple[str, ...] = ("asmc", "smc", "dsmc")
-
-#: which way is better for each metric of :data:`METRICS` (all are costs)
-BETTER: dict[str, str] = {name: "lower" for name in METRICS}
 
 #: progress callback: (controller name, samples done, samples total)
 CompareProgress = Callable[[str, int, int], None]
@@ -69,8 +81,7 @@ def parse_controllers(names: str | Iterable[str] | None) -> list[str]:
 
 def default_out_dir(config: Config) -> Path:
     """``<output.dir>-compare``: beside, not inside, the folder ``simulate`` replaces."""
-    target = config.resolve_path(config.output.dir)
-    return target.with_name(f"{target.name}-compare")
+    return output_dir(config, "-compare")
 
 
 def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config]:
@@ -82,11 +93,12 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
     return {name: config.with_controller(name) for name in names}
 
 
-def _build(name: str, config: Config, base: Config):
+def _check_builds(name: str, config: Config, base: Config) -> None:
+    """Build the run's setup once, so that a bad gain fails before anything runs."""
     from ..sim.simulator import build
 
     try:
-        return build(config)
+        build(config, robot=cached_robot(config))
     except ConfigError as exc:
         # A gain of the wrong length is reported by the controller as
         # 'controller.<key>'; name the block it really came from.
@@ -95,6 +107,16 @@ def _build(name: str, config: Config, base: Config):
             field = f"controllers.{name}." + field.removeprefix("controller.")
             raise type(exc)(exc.reason, field, exc.file) from None
         raise
+
+
+def _failure(name: str, record: RunRecord) -> Exception:
+    """The error that stops a comparison whose run of controller ``name`` failed."""
+    exc = record.exception
+    if isinstance(exc, SimulationError):
+        return SimulationError(f"controller '{name}': {exc}", exc.time, exc.joint)
+    if exc is not None:
+        return exc
+    return RuntimeError(f"controller '{name}': {record.error}")
 
 
 def run_comparison(
@@ -111,116 +133,22 @@ def run_comparison(
         ConfigError: a bad name or gain block (before anything runs).
         SimulationError: a run diverged (the message names the controller).
     """
-    from ..sim.simulator import simulate
-
     configs = controller_configs(config, parse_controllers(list(names)))
-    setups = {name: _build(name, cfg, config) for name, cfg in configs.items()}
+    for name, cfg in configs.items():
+        _check_builds(name, cfg, config)
+    order = list(configs)
+    tasks = [Task(i, cfg, returns="result") for i, cfg in enumerate(configs.values())]
+
+    def report(run_id: int, done: int, total: int) -> None:
+        if progress is not None:
+            progress(order[run_id], done, total)
+
     results: dict[str, Result] = {}
-    for name, setup in setups.items():
-
-        def report(done: int, total: int, _name: str = name) -> None:
-            if progress is not None:
-                progress(_name, done, total)
-
-        try:
-            result = simulate(setup, progress=report)
-        except SimulationError as exc:
-            raise SimulationError(f"controller '{name}': {exc}", exc.time, exc.joint) from None
-        result.metrics["joint_units"] = result.units["q"]
-        results[name] = result
+    for record in run_tasks(tasks, jobs=1, progress=report):
+        if not record.ok:
+            raise _failure(order[record.run_id], record) from None
+        results[order[record.run_id]] = record.result
     return results
-
-
-def _metric_names(results: Mapping[str, Result]) -> list[str]:
-    first = next(iter(results.values()))
-    return [key for key in METRICS if key in first.metrics]
-
-
-def comparison_rows(results: Mapping[str, Result]) -> list[dict[str, object]]:
-    """One dict per joint and controller (joint-major): joint, unit, controller, metrics."""
-    if not results:
-        raise ValueError("no results to compare")
-    metrics = _metric_names(results)
-    first = next(iter(results.values()))
-    rows = []
-    for i, joint in enumerate(first.joint_names):
-        for name, result in results.items():
-            if result.joint_names != first.joint_names:
-                raise ValueError(f"'{name}' ran on other joints: {result.joint_names}")
-            row: dict[str, object] = {
-                "joint": joint,
-                "unit": result.units["q"][i],
-                "controller": name,
-            }
-            row.update({key: float(result.metrics[key][i]) for key in metrics})
-            rows.append(row)
-    return rows
-
-
-def comparison_csv(results: Mapping[str, Result]) -> str:
-    """``comparison.csv``: header joint,unit,controller,<metrics>; full precision."""
-    rows = comparison_rows(results)
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: repr(v) if isinstance(v, float) else v for k, v in row.items()})
-    return buf.getvalue()
-
-
-def _fmt(value: float) -> str:
-    if value == 0:
-        return "0"
-    if 1e-2 <= abs(value) < 1e4:
-        return f"{value:#.3g}"
-    return f"{value:.2e}"
-
-
-def _best(values: list[float], better: str | None) -> set[int]:
-    if better is None:
-        return set()
-    target = min(values) if better == "lower" else max(values)
-    return {i for i, v in enumerate(values) if v == target}
-
-
-def comparison_markdown(results: Mapping[str, Result], title: str | None = None) -> str:
-    """``comparison.md``: the rows of :func:`comparison_rows` as a Markdown table.
-
-    Within each joint, the best value of every metric column is bold
-    (:data:`BETTER`: all metrics are costs, so the lowest).
-    """
-    rows = comparison_rows(results)
-    metrics = _metric_names(results)
-    lines = []
-    if title:
-        lines += [f"## {title}", ""]
-    lines.append("| joint | controller | " + " | ".join(metrics) + " |")
-    lines.append("| --- | --- | " + " | ".join("---:" for _ in metrics) + " |")
-    per_joint = len(results)
-    for start in range(0, len(rows), per_joint):
-        block = rows[start : start + per_joint]
-        best = {key: _best([float(r[key]) for r in block], BETTER.get(key)) for key in metrics}
-        for j, row in enumerate(block):
-            cells = [f"{row['joint']} [{row['unit']}]", str(row["controller"])]
-            for key in metrics:
-                text = _fmt(float(row[key]))
-                cells.append(f"**{text}**" if j in best[key] else text)
-            lines.append("| " + " | ".join(cells) + " |")
-    first = next(iter(results.values()))
-    steady = first.config.get("metrics", {}).get("steady_after")
-    units = "; ".join(
-        f"{key} [{unit.replace('{q}', 'q')}]"
-        for key, (unit, _) in METRICS.items()
-        if key in metrics
-    )
-    lines += [
-        "",
-        f"Bold: the lowest value of the column for that joint. Units (q: the joint's unit, "
-        f"rad or m): {units}.",
-    ]
-    if steady is not None:
-        lines.append(f"'steady' means t >= {steady:g} s.")
-    return "\n".join(lines) + "\n"
 
 
 def write_comparison(
@@ -236,6 +164,8 @@ def write_comparison(
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
     """
+    from ..results.figures import compare_figures, write_figures
+
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder) as tmp:
         for name, result in results.items():

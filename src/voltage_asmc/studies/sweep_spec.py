@@ -29,8 +29,6 @@ from ..config import (
 )
 from ..errors import ConfigError
 
-CONTROLLER_TYPE = "controller.type"
-
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")

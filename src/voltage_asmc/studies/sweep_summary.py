@@ -19,7 +19,8 @@ import numpy as np
 
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
-from .sweep_spec import CONTROLLER_TYPE as CONTROLLER_KEY
+from .engine import CONTROLLER_TYPE as CONTROLLER_KEY
+from .engine import metric_column
 
 if TYPE_CHECKING:
     from .sweep_spec import Sweep
@@ -67,8 +68,9 @@ def summarize(
     stats = []
     for (controller, *vals), members in groups.items():
         ok = [r for r in members if r["status"] == "ok"]
+        columns = [metric_column(metric, j) for j in joints]
         samples = np.array(
-            [[_number(r.get(f"{metric}_{j}", "")) for j in joints] for r in ok], dtype=float
+            [[_number(r.get(c, "")) for c in columns] for r in ok], dtype=float
         ).reshape(len(ok), len(joints))
         stats.append(
             GroupStats(

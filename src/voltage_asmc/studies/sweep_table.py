@@ -7,17 +7,46 @@ middle of that write); :meth:`SweepTable.open` with ``resume`` drops such a
 line. Values never contain a newline (the sweep flattens error messages), so
 a line is a record. At the end the file is rewritten sorted by run id, through
 a temporary file (atomic).
+
+The columns (:func:`header`): ``run_id``, the swept keys, every metric per joint
+(``<metric>_<joint>``), ``status``, ``error``, ``wall_time_s``.
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import json
 import os
 from pathlib import Path
+from typing import Any
 
 from ..errors import ConfigError
 from ..results.atomic import atomic_write_text
+from .engine import RunRecord, metric_columns, one_line
+
+
+def header(keys: list[str], joints: list[str]) -> list[str]:
+    """The columns of ``sweep.csv`` for these swept keys and joints."""
+    return ["run_id", *keys, *metric_columns(joints), "status", "error", "wall_time_s"]
+
+
+def cell(value: Any) -> str:
+    """A swept value as CSV text: strings as they are, anything else as JSON."""
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def record_row(
+    record: RunRecord, values: dict[str, Any], keys: list[str], columns: list[str]
+) -> list[str]:
+    """One run's row: its values, its metrics at full precision, its status."""
+    row = {"run_id": str(record.run_id), **{k: cell(values[k]) for k in keys}}
+    row.update({k: repr(float(v)) for k, v in record.metrics.items()})
+    # one line per record: a message never breaks a row
+    row["status"] = record.status
+    row["error"] = one_line(record.error)
+    row["wall_time_s"] = f"{record.wall_time_s:.4f}"
+    return [row.get(col, "") for col in columns]
 
 
 def csv_line(values: list[str]) -> str:

@@ -35,54 +35,45 @@ of its term. The cost is the weighted sum over joints, divided by n::
 so J(reference) = w_iae + w_effort + w_chattering and a lower J beats it. With
 the default weights (1, 0.2, 0.2) halving the IAE (-0.5) is worth a 3.5-fold
 effort (+0.2 x 2.5). A trial that fails (the run diverges, or any other error)
-costs ``tune.penalty`` and is recorded with state ``failed`` and its error.
+costs ``tune.penalty`` and is recorded with state ``failed`` and its error
+(:mod:`voltage_asmc.studies.tune_cost`).
 
-Engine. Trials are evaluated in batches on the sweep engine
-(:func:`voltage_asmc.studies.sweep.run_tasks`: joblib process workers or a Dask
-cluster, each trial one :func:`~voltage_asmc.studies.sweep.run_one` task):
+Engine. Trials are evaluated in batches on the studies' engine
+(:func:`voltage_asmc.studies.engine.run_tasks`: joblib process workers or a Dask
+cluster, each trial one :class:`~voltage_asmc.studies.engine.Task`):
 ``study.ask()`` ``jobs`` trials, run them in parallel, ``study.tell()`` them in
 trial order. The sampler is ``TPESampler(seed=seed)``; as nothing depends on
 which worker finishes first, the same seed and the same ``jobs`` give the same
 trials (serially and in parallel). ``storage`` is an Optuna RDB URL
-(``sqlite:///tune.db``): the study (named after the config file) is kept there
+(``sqlite:///tune.db``, :mod:`voltage_asmc.studies.tune_study`): the study
+(named after the config file) is kept there
 and a second run with the same URL continues it up to ``trials`` finished
 trials, its sampler seeded with ``seed + trials already in the study`` (the
 seed alone would redo the first random trials): a resumed study is valid and
 reproducible, but not the same trials as an uninterrupted run. Trials a killed
-run left unfinished are marked ``fail`` and not counted.
+run left unfinished are marked ``fail`` and not counted. The outputs,
+``trials.csv`` and ``best.yaml``, are written by :mod:`voltage_asmc.studies.tune_output`.
 """
 
 from __future__ import annotations
 
-import copy
-import csv
-import hashlib
-import io
-import json
-import math
-import warnings
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from ..config import (
-    Config,
-    TuneConfig,
-    TuneRange,
-    _read_yaml,
-    apply_overrides,
-    config_from_dict,
-    per_joint,
-)
+from ..config import Config, TuneRange, _read_yaml, config_from_dict, per_joint
 from ..errors import ConfigError, VoltageAsmcError
-from ..results.atomic import atomic_dir
-from .sweep import Task, cached_robot, connect, run_one, run_tasks
+from ..results.folder import output_dir
+from . import tune_study
+from .engine import RunRecord, Task, cached_robot, cluster, one_line, run_one, run_tasks
+from .tune_cost import TrialCost, given_reference, measured_reference, raw_terms, trial_cost
+from .tune_output import TuneOutcome, best_data, write_tuning
 
-TERMS = ("iae", "effort", "chattering")
+__all__ = ["TrialCost", "TuneInterrupted", "TuneOutcome", "best_data", "evaluate", "run_tuning"]
+
 DURATION = "simulation.duration"
 
 
@@ -100,98 +91,6 @@ class TuneInterrupted(VoltageAsmcError):
         super().__init__(f"interrupted; {where}")
 
 
-# ----------------------------------------------------------------- the cost
-
-
-@dataclass
-class TrialCost:
-    """A trial's cost: the joint means of the normalised terms, J, and the run status."""
-
-    iae: float
-    effort: float
-    chattering: float
-    cost: float
-    status: str  # 'ok' | 'failed'
-    error: str = ""
-    raw: dict[str, list[float]] = field(default_factory=dict)  # per-joint raw terms
-
-
-def raw_terms(metrics: dict[str, float], joints: list[str], U_max: np.ndarray) -> dict:
-    """Per-joint raw terms from :func:`~voltage_asmc.studies.sweep.run_one` metric columns
-    (``<metric>_<joint>``): iae [q-unit s], effort = rms_voltage / U_max [-],
-    chattering [V/s]."""
-    col = {m: np.array([metrics[f"{m}_{j}"] for j in joints]) for m in ("iae", "rms_voltage")}
-    chat = np.array([metrics[f"chattering_{j}"] for j in joints])
-    return {"iae": col["iae"], "effort": col["rms_voltage"] / U_max, "chattering": chat}
-
-
-def trial_cost(
-    result: dict[str, Any],
-    joints: list[str],
-    U_max: np.ndarray,
-    reference: dict[str, np.ndarray],
-    tune: TuneConfig,
-) -> TrialCost:
-    """J of one run_one result (see the module docstring); ``tune.penalty`` if it failed."""
-    if result["status"] == "ok":
-        raw = raw_terms(result["metrics"], joints, U_max)
-        with np.errstate(divide="ignore", invalid="ignore"):  # a zero-weight term may be 0/0
-            norm = {k: float(np.mean(raw[k] / reference[k])) for k in TERMS}
-        weights = tune.weights.model_dump()
-        cost = sum(weights[k] * norm[k] for k in TERMS if weights[k] > 0)
-        if math.isfinite(cost):
-            return TrialCost(
-                **norm, cost=cost, status="ok", raw={k: raw[k].tolist() for k in TERMS}
-            )
-        error = f"non-finite cost {cost!r}"
-    else:
-        error = result["error"]
-    nan = float("nan")
-    return TrialCost(nan, nan, nan, tune.penalty, "failed", error)
-
-
-def _reference_of(raw: dict, joints: list[str], tune: TuneConfig, file: Path | None) -> dict:
-    """The reference terms; a weighted one must be > 0 on every joint (it divides)."""
-    ref = {k: np.asarray(raw[k], dtype=float) for k in TERMS}
-    for k in TERMS:
-        if getattr(tune.weights, k) == 0:
-            continue
-        zero = [j for j, v in zip(joints, ref[k], strict=True) if not v > 0]
-        if zero:
-            raise ConfigError(
-                f"the config's own gains give {k} = 0 on joint(s) {', '.join(zero)}, so that "
-                f"term cannot be normalised; give tune.reference.{k} explicitly",
-                "tune.reference",
-                file,
-            )
-    return ref
-
-
-# ----------------------------------------------------------------- the study
-
-
-@dataclass
-class TuneOutcome:
-    """What :func:`run_tuning` did."""
-
-    out_dir: Path
-    trials: int
-    failed: int
-    baseline: TrialCost | None
-    best: TrialCost
-    best_number: int
-    best_params: dict[str, Any]
-    reference: dict[str, list[float]]
-    baseline_params: dict[str, Any] = field(default_factory=dict)
-
-
-def _require_optuna() -> None:
-    try:
-        import optuna  # noqa: F401
-    except ImportError:
-        raise ConfigError("tune needs Optuna: pip install 'voltage-asmc[tune]'", "tune") from None
-
-
 def _load(config: str | Path) -> tuple[Path, dict, Config]:
     file = Path(config).resolve()
     data = _read_yaml(file)
@@ -206,15 +105,43 @@ def _load(config: str | Path) -> tuple[Path, dict, Config]:
     return file, data, cfg
 
 
-def _distributions(ranges: dict[str, TuneRange]) -> dict:
-    from optuna.distributions import FloatDistribution, IntDistribution
+@dataclass
+class _Tuning:
+    """The fixed inputs of every tuning run of one config."""
 
-    return {
-        key: IntDistribution(int(r.low), int(r.high), log=r.log)
-        if r.type == "int"
-        else FloatDistribution(r.low, r.high, log=r.log)
-        for key, r in ranges.items()
-    }
+    file: Path
+    data: dict  # the config as read (a trial's gains are applied to it)
+    cfg: Config
+    ranges: dict[str, TuneRange]
+    joints: list[str]
+    U_max: np.ndarray  # [V] per joint
+    values: dict[str, Any]  # set in every tuning run (tune.duration)
+
+    @classmethod
+    def of(cls, file: Path, data: dict, cfg: Config) -> _Tuning:
+        robot = cached_robot(cfg)
+        U_max = per_joint(cfg.motors.U_max, robot.n, "motors.U_max", file=file)
+        tune = cfg.tune
+        values = {DURATION: tune.duration} if tune.duration is not None else {}
+        return cls(file, data, cfg, tune.ranges(file), robot.names, U_max, values)
+
+    def task(self, number: int, params: dict[str, Any]) -> Task:
+        return Task(number, self.data, str(self.file), {**params, **self.values})
+
+    def cost(self, record: RunRecord, reference: dict[str, np.ndarray]) -> TrialCost:
+        return trial_cost(record, self.joints, self.U_max, reference, self.cfg.tune)
+
+    def reference_of(self, record: RunRecord) -> dict[str, np.ndarray]:
+        """The reference terms measured by the baseline run (raises if it failed)."""
+        if not record.ok:
+            raise ConfigError(
+                f"the config's own gains, the reference of the cost, fail in a tuning "
+                f"run ({one_line(record.error)}); change them or give tune.reference",
+                "tune",
+                self.file,
+            )
+        raw = raw_terms(record.metrics, self.joints, self.U_max)
+        return measured_reference(raw, self.joints, self.cfg.tune, self.file)
 
 
 def _own_gains(cfg: Config, ranges: dict[str, TuneRange]) -> dict[str, Any]:
@@ -234,55 +161,6 @@ def _own_gains(cfg: Config, ranges: dict[str, TuneRange]) -> dict[str, Any]:
             value = value[0]
         out[key] = int(value) if r.type == "int" else float(value)
     return out
-
-
-def _identity(cfg: Config) -> str:
-    """What a resumed study must share with this run (config minus trials and seed)."""
-    data = cfg.to_dict()
-    data["tune"] = {k: v for k, v in data["tune"].items() if k not in ("trials", "seed")}
-    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
-
-
-def _open_study(file: Path, cfg: Config, storage: str | None, seed: int):
-    import optuna
-
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=cfg.tune.startup_trials)
-    try:
-        study = optuna.create_study(
-            study_name=f"voltage-asmc:{file.stem}",
-            storage=storage,
-            sampler=sampler,
-            direction="minimize",
-            load_if_exists=True,
-        )
-    except (ImportError, ValueError, optuna.exceptions.OptunaError) as exc:
-        raise ConfigError(
-            f"cannot open the Optuna storage {storage!r}: {exc}", "--storage"
-        ) from None
-    except Exception as exc:  # SQLAlchemy's errors (bad URL, unwritable file)
-        raise ConfigError(
-            f"cannot open the Optuna storage {storage!r}: {type(exc).__name__}: {exc}",
-            "--storage",
-        ) from None
-    existing = len(study.get_trials(deepcopy=False))
-    if existing:  # a resumed study: a fresh stream, else it would redo the first trials
-        study.sampler = optuna.samplers.TPESampler(
-            seed=seed + existing, n_startup_trials=cfg.tune.startup_trials
-        )
-    ident = _identity(cfg)
-    old = study.user_attrs.get("identity")
-    if old is None:
-        study.set_user_attr("identity", ident)
-        study.set_user_attr("config", str(file))
-    elif old != ident:
-        raise ConfigError(
-            f"the study '{study.study_name}' in {storage} was made with a different config "
-            f"(or tune: section; only trials and seed may change); use another --storage",
-            "--storage",
-            file,
-        )
-    return study
 
 
 def run_tuning(
@@ -305,191 +183,71 @@ def run_tuning(
         seed: TPE sampler seed (default tune.seed).
         out_dir: output folder (default ``<output.dir>-tune``).
         scheduler: Dask scheduler address instead of local processes.
+        progress: ``progress(finished trials, trials)``.
 
     Raises:
         ConfigError: no or a bad ``tune:`` section, a bad storage, or reference
             gains that cannot be normalised (they fail, or give a zero term).
     """
-    _require_optuna()
-    from optuna.trial import TrialState
-
+    tune_study.require_optuna()
     file, data, cfg = _load(config)
-    tune = cfg.tune
-    trials = tune.trials if trials is None else trials
-    seed = tune.seed if seed is None else seed
+    trials = cfg.tune.trials if trials is None else trials
+    seed = cfg.tune.seed if seed is None else seed
     if trials < 1 or jobs < 1:
         raise ConfigError("--trials and --jobs must be >= 1", "--trials")
-    ranges = tune.ranges(file)
-    dists = _distributions(ranges)
-    robot = cached_robot(cfg)
-    joints, n = robot.names, robot.n
-    U_max = per_joint(cfg.motors.U_max, n, "motors.U_max", file=file)
-    reference = None
-    if tune.reference is not None:
-        reference = {
-            k: per_joint(getattr(tune.reference, k), n, f"tune.reference.{k}", file=file)
-            for k in TERMS
-        }
-    out = Path(out_dir) if out_dir is not None else _default_out(cfg)
-    fixed = {DURATION: tune.duration} if tune.duration is not None else {}
-    own = _own_gains(cfg, ranges)
-    client = connect(scheduler) if scheduler else None
-    try:
-        study = _open_study(file, cfg, storage, seed)
-        # trials a killed run left RUNNING are given up (one tune process per study)
-        for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
-            study.tell(t.number, state=TrialState.FAIL)
-        if reference is None and "reference" in study.user_attrs:
-            reference = {k: np.asarray(v) for k, v in study.user_attrs["reference"].items()}
-        has_baseline = any(
-            t.user_attrs.get("baseline")
-            for t in study.get_trials(
-                deepcopy=False, states=(TrialState.COMPLETE, TrialState.WAITING)
-            )
-        )
-        if not has_baseline:
-            with warnings.catch_warnings():  # an own gain outside its range is still tried
-                warnings.simplefilter("ignore")
-                study.enqueue_trial(own, user_attrs={"baseline": True})
+    tuning = _Tuning.of(file, data, cfg)
+    reference = given_reference(cfg.tune, len(tuning.joints), file)
+    out = Path(out_dir) if out_dir is not None else output_dir(cfg, "-tune")
+    own = _own_gains(cfg, tuning.ranges)
+    with cluster(scheduler) as client:
+        study = tune_study.open_study(file, cfg, storage, seed)
+        stored = tune_study.resume(study, own)
+        reference = stored if reference is None else reference
+        reference = _trial_batches(study, tuning, reference, trials, jobs, client, progress)
+    return write_tuning(out, study, file, data, cfg, tuning.ranges, reference)
 
-        def finished() -> int:
-            return len(study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))
 
-        done = finished()
+def _trial_batches(
+    study,
+    tuning: _Tuning,
+    reference: dict[str, np.ndarray] | None,
+    trials: int,
+    jobs: int,
+    client,
+    progress: Callable[[int, int], None] | None,
+) -> dict[str, np.ndarray]:
+    """Ask, run and tell batches of ``jobs`` trials until ``trials`` are finished;
+    returns the reference terms (measured by the first, baseline trial if not given)."""
+    dists = tune_study.distributions(tuning.ranges)
+    done = tune_study.finished(study)
+    if progress is not None:
+        progress(min(done, trials), trials)
+    while done < trials:
+        # without a reference the baseline runs alone first: it normalises the others
+        size = 1 if reference is None else min(jobs, trials - done)
+        batch = tune_study.ask(study, dists, size)
+        tasks = [tuning.task(t.number, t.params) for t in batch]
+        records = {r.run_id: r for r in run_tasks(tasks, jobs, client)}
+        if reference is None:
+            first = records[batch[0].number]
+            if not first.ok:
+                tune_study.fail(study, batch[0])
+            reference = tuning.reference_of(first)  # raises if the baseline failed
+            tune_study.store_reference(study, reference)
+        for t in batch:  # in trial order: the study does not depend on who finished first
+            tune_study.tell(study, t, tuning.cost(records[t.number], reference))
+        done = tune_study.finished(study)
         if progress is not None:
             progress(min(done, trials), trials)
-        while done < trials:
-            # without a reference the baseline runs alone first: it normalises the others
-            size = 1 if reference is None else min(jobs, trials - done)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                batch = [study.ask(dists) for _ in range(size)]
-            tasks = [Task(t.number, data, str(file), {**t.params, **fixed}) for t in batch]
-            results = {r["run_id"]: r for r in run_tasks(tasks, jobs, client)}
-            if reference is None:
-                first = results[batch[0].number]
-                if first["status"] != "ok":
-                    study.tell(batch[0].number, state=TrialState.FAIL)
-                    raise ConfigError(
-                        f"the config's own gains, the reference of the cost, fail in a tuning "
-                        f"run ({' '.join(first['error'].split())}); change them or give "
-                        f"tune.reference",
-                        "tune",
-                        file,
-                    )
-                raw = raw_terms(first["metrics"], joints, U_max)
-                reference = _reference_of(raw, joints, tune, file)
-                study.set_user_attr("reference", {k: reference[k].tolist() for k in TERMS})
-            for t in batch:  # in trial order: the study does not depend on who finished first
-                c = trial_cost(results[t.number], joints, U_max, reference, tune)
-                for k in (*TERMS, "status", "error"):
-                    t.set_user_attr(k, getattr(c, k))
-                study.tell(t, c.cost)
-            done = finished()
-            if progress is not None:
-                progress(min(done, trials), trials)
-    finally:
-        if client is not None:
-            client.close()
-    return _write(out, study, file, data, cfg, ranges, reference)
-
-
-def _default_out(cfg: Config) -> Path:
-    """``<output.dir>-tune``, beside the folder ``simulate`` writes."""
-    target = cfg.resolve_path(cfg.output.dir)
-    return target.with_name(f"{target.name}-tune")
-
-
-def _cost_of(t) -> TrialCost:
-    a = t.user_attrs
-    return TrialCost(
-        a.get("iae", math.nan),
-        a.get("effort", math.nan),
-        a.get("chattering", math.nan),
-        t.value,
-        a.get("status", "ok"),
-        a.get("error", ""),
-    )
-
-
-def _write(out: Path, study, file: Path, data: dict, cfg: Config, ranges, reference) -> TuneOutcome:
-    from optuna.trial import TrialState
-
-    all_trials = study.get_trials(deepcopy=False)
-    complete = [t for t in all_trials if t.state == TrialState.COMPLETE]
-    best_t = min(complete, key=lambda t: (t.value, t.number))
-    base_t = next((t for t in complete if t.user_attrs.get("baseline")), None)
-    ref = {k: [float(x) for x in reference[k]] for k in TERMS}
-    header = ["number", *ranges, *TERMS, "cost", "state", "baseline", "error"]
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(header)
-    for t in all_trials:
-        state = (
-            t.user_attrs.get("status", "ok")
-            if t.state == TrialState.COMPLETE
-            else (t.state.name.lower())
-        )
-        row = [t.number, *(t.params.get(k, "") for k in ranges)]
-        row += [repr(float(t.user_attrs.get(k, math.nan))) for k in TERMS]
-        row += ["" if t.value is None else repr(float(t.value)), state]
-        row += [str(bool(t.user_attrs.get("baseline"))).lower()]
-        row += [" ".join(str(t.user_attrs.get("error", "")).split())]
-        writer.writerow(row)
-    best = _cost_of(best_t)
-    base = _cost_of(base_t) if base_t is not None else None
-    text = _best_yaml(file, data, cfg, best_t, best, base, ref, len(complete))
-    with atomic_dir(out) as tmp:
-        (tmp / "trials.csv").write_text(buf.getvalue())
-        (tmp / "best.yaml").write_text(text)
-    return TuneOutcome(
-        Path(out).resolve(),
-        len(complete),
-        sum(t.user_attrs.get("status") == "failed" for t in complete),
-        base,
-        best,
-        best_t.number,
-        dict(best_t.params),
-        ref,
-        dict(base_t.params) if base_t is not None else {},
-    )
-
-
-def best_data(file: Path, data: dict, cfg: Config, params: dict, reference: dict) -> dict:
-    """The config data with ``params`` applied, its paths made absolute (it is
-    written elsewhere) and ``tune.reference`` set, so that its cost is reproducible."""
-    best = apply_overrides(data, params, file)
-    if cfg.robot.urdf is not None:
-        best["robot"]["urdf"] = str(cfg.resolve_path(cfg.robot.urdf))
-    target = cfg.resolve_path(cfg.output.dir)
-    best.setdefault("output", {})["dir"] = str(target.with_name(f"{target.name}-tuned"))
-    best["tune"] = {**copy.deepcopy(best["tune"]), "reference": reference}
-    return best
-
-
-def _best_yaml(file, data, cfg, best_t, best: TrialCost, base, ref, count) -> str:
-    body = yaml.safe_dump(best_data(file, data, cfg, dict(best_t.params), ref), sort_keys=False)
-    vs = f" (config's own gains: {base.cost:.6g})" if base is not None else ""
-    dur = cfg.tune.duration or cfg.simulation.duration
-    return (
-        f"# voltage-asmc tune {file}: best of {count} trials (trial {best_t.number}),\n"
-        f"# cost {best.cost:.6g}{vs} on {dur:g} s tuning runs.\n"
-        f"# A ready config: voltage-asmc simulate best.yaml (full simulation.duration).\n" + body
-    )
+    return reference
 
 
 def evaluate(config: str | Path, reference: dict | None = None) -> TrialCost:
     """The cost of a config's own gains as :func:`run_tuning` computes it (a tuning
     run of ``tune.duration``, normalised by ``tune.reference`` or ``reference``)."""
     file, data, cfg = _load(config)
-    tune = cfg.tune
-    robot = cached_robot(cfg)
-    U_max = per_joint(cfg.motors.U_max, robot.n, "motors.U_max", file=file)
-    if reference is None:
-        if tune.reference is None:
-            raise ConfigError("evaluate needs tune.reference (or a reference)", "tune", file)
-        reference = {k: getattr(tune.reference, k) for k in TERMS}
-    ref = {k: per_joint(v, robot.n, f"tune.reference.{k}", file=file) for k, v in reference.items()}
-    fixed = {DURATION: tune.duration} if tune.duration is not None else {}
-    result = run_one(Task(0, data, str(file), fixed))
-    return trial_cost(result, robot.names, U_max, ref, tune)
+    tuning = _Tuning.of(file, data, cfg)
+    ref = given_reference(cfg.tune, len(tuning.joints), file, reference)
+    if ref is None:
+        raise ConfigError("evaluate needs tune.reference (or a reference)", "tune", file)
+    return tuning.cost(run_one(tuning.task(0, {})), ref)

@@ -1,0 +1,79 @@
+"""``voltage-asmc sweep``: a grid / Monte Carlo sweep and its summary."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .console import err, out, print_wide
+
+
+def sweep(
+    sweep_file: Annotated[
+        Path, typer.Argument(help="Sweep YAML, e.g. configs/sweep-disturbance.yaml")
+    ],
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            "--jobs",
+            min=1,
+            help="Local worker processes (default: all cores; ignored with --scheduler).",
+        ),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Run on a Dask distributed cluster (tcp://host:8786)."),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Skip the runs already in DIR/sweep.csv.")
+    ] = False,
+    out_dir: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            help="Output folder (default: out: of the sweep file, else results/<sweep name>)",
+        ),
+    ] = None,
+    keep_timeseries: Annotated[
+        bool, typer.Option("--keep-timeseries", help="Also save every run to DIR/runs/<id>/.")
+    ] = False,
+    metric: Annotated[
+        str,
+        typer.Option(
+            "--metric",
+            help="Metric of the summary, a metrics.json key: rms_error, rms_error_steady, "
+            "max_abs_error_steady, iae, rms_voltage, max_abs_voltage, saturation_fraction, "
+            "chattering.",
+        ),
+    ] = "rms_error_steady",
+) -> None:
+    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
+    from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
+    from .progress import DelayedProgress
+    from .tables import sweep_table
+
+    sw = load_sweep(sweep_file)
+    where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
+    bar = DelayedProgress(f"{len(sw.runs)} runs on {where}", err)
+    try:
+        with bar:
+            done = run_sweep(
+                sw,
+                out_dir,
+                jobs=jobs,
+                scheduler=scheduler,
+                resume=resume,
+                keep_timeseries=keep_timeseries,
+                metric=metric,
+                progress=bar,
+            )
+    except KeyboardInterrupt:
+        raise SweepInterrupted() from None
+    print_wide(sweep_table(done))
+    out.print(
+        f"{done.total} runs ({done.skipped} already recorded): {done.ok} ok, {done.failed} "
+        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",
+        soft_wrap=True,
+    )

@@ -1,0 +1,97 @@
+"""The tables the commands print (rich), built from what the API returns."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from rich.markup import escape
+from rich.table import Table
+
+if TYPE_CHECKING:
+    from ..studies.sweep import SweepOutcome
+    from ..studies.tune import TuneOutcome
+
+#: the motor constants of ``validate``: column header -> attribute of the motors
+MOTOR_COLUMNS = {
+    "R [ohm]": "R",
+    "L [H]": "L",
+    "Km [N m/A]": "Km",
+    "Jm [kg m^2]": "Jm",
+    "Bm [N m s/rad]": "Bm",
+    "r": "r",
+    "U_max [V]": "U_max",
+}
+
+
+def metrics_table(metrics: dict, title: str | None = None) -> Table:
+    """Per-joint metrics as a rich table (rows: metrics, columns: joints)."""
+    from ..results.metrics import METRICS
+
+    table = Table(title=title, show_lines=False)
+    table.add_column("metric", no_wrap=True)
+    table.add_column("unit", no_wrap=True)
+    units = metrics.get("joint_units") or ["rad"] * len(metrics["joint_names"])
+    for name, unit in zip(metrics["joint_names"], units, strict=True):
+        table.add_column(escape(f"{name} [{unit}]"), justify="right", no_wrap=True)
+    for key, (unit, _) in METRICS.items():
+        if key in metrics:
+            shown_unit = unit.replace("{q}", "q-unit")
+            table.add_row(key, shown_unit, *(f"{v:.4g}" for v in metrics[key]))
+    return table
+
+
+def motors_table(joints: list[str], motors: Any) -> Table:
+    """The motor constants per joint (``validate``)."""
+    table = Table(title="motors (per joint)")
+    table.add_column("joint")
+    for col in MOTOR_COLUMNS:
+        table.add_column(col, justify="right")
+    for i, name in enumerate(joints):
+        table.add_row(name, *(f"{getattr(motors, k)[i]:g}" for k in MOTOR_COLUMNS.values()))
+    return table
+
+
+def robots_table(robots: dict[str, dict]) -> Table:
+    """The fixed-base example-robot-data robots, their joints and mimic joints."""
+    table = Table(title="example-robot-data robots (use robot: {example_robot_data: NAME})")
+    table.add_column("name")
+    table.add_column("joints", justify="right")
+    table.add_column("joint names")
+    table.add_column("mimic (lock these)")
+    for name, info in robots.items():
+        joints = info["joints"]
+        table.add_row(name, str(len(joints)), ", ".join(joints), ", ".join(info["mimic"]))
+    return table
+
+
+def sweep_table(done: SweepOutcome) -> Table:
+    """Median / worst of the summary metric per group of a finished sweep."""
+    table = Table(title=f"{done.metric}: median / worst of the ok runs per group")
+    keys = list(done.summary[0].values) if done.summary else []
+    for col in ("controller", *keys, "runs", "failed", *done.joints):
+        table.add_column(col, justify="left" if col == "controller" else "right")
+    for g in done.summary:
+        spread = [
+            f"{m:.3g} / {w:.3g}" if g.runs > g.failed else "-"
+            for m, w in zip(g.median, g.worst, strict=True)
+        ]
+        table.add_row(g.controller, *g.values.values(), str(g.runs), str(g.failed), *spread)
+    return table
+
+
+def tune_table(config: object, done: TuneOutcome) -> Table:
+    """The best trial of a tuning (and the baseline, the config's own gains)."""
+    table = Table(title=f"tuning {config}: {done.trials} trials, {done.failed} failed")
+    for col in ("", "trial", *done.best_params, "iae", "effort", "chattering", "cost"):
+        table.add_column(col, justify="left" if not col else "right")
+    rows = [("best", done.best_number, done.best_params, done.best)]
+    if done.baseline is not None:
+        rows.insert(0, ("config's gains", 0, done.baseline_params, done.baseline))
+    for label, number, params, c in rows:
+        table.add_row(
+            label,
+            str(number),
+            *(f"{v:.4g}" if isinstance(v, float) else str(v) for v in params.values()),
+            *(f"{getattr(c, k):.4g}" for k in ("iae", "effort", "chattering", "cost")),
+        )
+    return table
