@@ -29,6 +29,19 @@ def test_simulate_writes_results_and_prints_metrics(scara_config, tmp_path, caps
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp left
 
 
+def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tmp_path, capsys):
+    out = tmp_path / "run"
+    args = ["--set", "simulation.duration=0.1", "--no-plots", "--no-html"]
+    code, stdout, _ = run(["simulate", str(scara_config), "--out", str(out), *args], capsys)
+    assert code == 0 and f"results written to {out.resolve()}" in " ".join(stdout.split())
+    assert sorted(p.name for p in out.iterdir()) == [
+        "config.yaml",
+        "metrics.json",
+        "timeseries.csv",
+        "timeseries.npz",
+    ]
+
+
 def test_console_script_error_has_no_traceback(scara_config, tmp_path):
     """The installed entry point: exit code 2, one paragraph, no traceback."""
     exe = shutil.which("voltage-asmc") or str(

@@ -30,7 +30,7 @@ from ..config import Config
 from ..controllers import available, controller_class
 from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
-from ..results.folder import output_dir
+from ..results.folder import output_dir, write_run
 from ..results.result import Result
 from .compare_report import BETTER, comparison_csv, comparison_markdown, comparison_rows
 from .engine import RunRecord, Task, cached_robot, run_tasks
@@ -164,15 +164,13 @@ def write_comparison(
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
     """
-    from ..results.figures import compare_figures, write_figures
+    from ..results.figures import compare_figures
 
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder) as tmp:
         for name, result in results.items():
             (tmp / name).mkdir()
-            result.write(tmp / name)
-            if fmt is not None:
-                write_figures(result, tmp / name / "figures", fmt)
+            write_run(result, tmp / name, fmt=fmt, fps=None)  # as simulate, without the animation
         if fmt is not None:
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
