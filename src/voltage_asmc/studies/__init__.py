@@ -1,5 +1,7 @@
 """Studies made of many runs: compare controllers, sweeps and Monte Carlo, gain tuning.
 
-Import the entry points from their modules (:mod:`.compare`, :mod:`.sweep`, :mod:`.tune`);
-the top-level package re-exports them.
+All three run on one engine (:mod:`.engine`: a task is config data and what to
+return; serially, on joblib processes or on a Dask cluster; a failing run is a
+record, not the end of the study). Import the entry points from their modules
+(:mod:`.compare`, :mod:`.sweep`, :mod:`.tune`); the top-level package re-exports them.
 """
