@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from rich.markup import escape
@@ -79,7 +80,7 @@ def sweep_table(done: SweepOutcome) -> Table:
     return table
 
 
-def tune_table(config: object, done: TuneOutcome) -> Table:
+def tune_table(config: str | Path, done: TuneOutcome) -> Table:
     """The best trial of a tuning (and the baseline, the config's own gains)."""
     table = Table(title=f"tuning {config}: {done.trials} trials, {done.failed} failed")
     for col in ("", "trial", *done.best_params, "iae", "effort", "chattering", "cost"):
