@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 import voltage_asmc as va
-from voltage_asmc.config import PerJointNonNegative
+from voltage_asmc.config.fields import PerJointNonNegative
 from voltage_asmc.controllers import Controller, ControllerParams, register
 from voltage_asmc.results.figures import compare_figures
 
@@ -40,8 +40,8 @@ class PD(Controller):
     Params = PDParams
     logged = {"e": "{q}"}  # internal signals to log (shown in figures/states)
 
-    def __init__(self, params: PDParams, ctx, file=None):
-        super().__init__(params, ctx, file)
+    def __init__(self, params: PDParams, ctx):
+        super().__init__(params, ctx)
         self.kp = self.gain("kp")  # per-joint arrays, length-checked
         self.kd = self.gain("kd")
         self._e = np.zeros(self.n)

@@ -4,8 +4,11 @@ import numpy as np
 import pytest
 
 import voltage_asmc as va
-from voltage_asmc.controllers import ControllerContext, Reference, make_controller, params_for
+from voltage_asmc.config import parse_config
+from voltage_asmc.controllers import ControllerContext, Reference, make_controller
 from voltage_asmc.controllers.asmc import ASMCParams
+from voltage_asmc.controllers.base import GainError
+from voltage_asmc.controllers.gains import build_controller, params_for
 
 
 def make(n=3, **gains):
@@ -61,8 +64,14 @@ def test_any_number_of_joints(n):
 
 
 def test_per_joint_gain_length_is_checked():
-    with pytest.raises(va.ConfigError, match="controller.lambda") as info:
+    """The controller raises a plain ValueError naming the gain; the build names the field."""
+    with pytest.raises(GainError, match="lambda") as info:
         make(3, **{"lambda": [1.0, 2.0]})
+    assert not isinstance(info.value, va.ConfigError) and info.value.key == "lambda"
+    cfg = parse_config({"robot": {"urdf": "x.urdf"}, "controller": {"lambda": [1, 2]}})
+    ctx = ControllerContext(n=3, control_period=1e-3, U_max=np.full(3, 40.0))
+    with pytest.raises(va.ConfigError, match="controller.lambda") as info:
+        build_controller(cfg, ctx)
     assert "list of 3 values" in str(info.value)
 
 

@@ -20,6 +20,7 @@ import yaml
 
 import voltage_asmc as va
 from voltage_asmc.cli import main
+from voltage_asmc.controllers.gains import gains_for
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.metrics import METRICS
 from voltage_asmc.studies.compare import (
@@ -167,14 +168,14 @@ def test_markdown_rows_and_best_values(scara_compare):
 
 def test_gains_come_from_controllers_then_controller_then_paper():
     cfg = va.load_config(SCARA, ["controllers.smc.gamma=5", "controller.lambda=7"])
-    assert cfg.gains_for("smc").gamma == 5.0
-    assert cfg.gains_for("smc").lambda_ == 10.0  # not taken from the asmc block
-    assert cfg.gains_for("asmc").lambda_ == 7.0  # controller: is asmc
-    assert cfg.gains_for("dsmc").L == 10.0  # paper value
+    assert gains_for(cfg, "smc").gamma == 5.0
+    assert gains_for(cfg, "smc").lambda_ == 10.0  # not taken from the asmc block
+    assert gains_for(cfg, "asmc").lambda_ == 7.0  # controller: is asmc
+    assert gains_for(cfg, "dsmc").L == 10.0  # paper value
     cfg = va.load_config(SCARA, ["controllers=null", "controller={type: smc, gamma: 3}"])
-    assert cfg.gains_for("smc").gamma == 3.0
-    assert cfg.gains_for("dsmc") == va.load_config(SCARA).gains_for("dsmc")  # paper values
-    assert cfg.gains_for("asmc").theta == 750.0  # paper value, controller: is smc now
+    assert gains_for(cfg, "smc").gamma == 3.0
+    assert gains_for(cfg, "dsmc") == gains_for(va.load_config(SCARA), "dsmc")  # paper values
+    assert gains_for(cfg, "asmc").theta == 750.0  # paper value, controller: is smc now
 
 
 def test_short_compare_matches_simulate_and_uses_the_config_gains(tmp_path):

@@ -8,6 +8,8 @@ import yaml
 
 import voltage_asmc as va
 from voltage_asmc.config import apply_overrides, parse_override, per_joint
+from voltage_asmc.controllers.gains import controller_params
+from voltage_asmc.sim.load import resolved_dict
 
 
 def test_scara_config_matches_paper_section_v(scara_config):
@@ -23,7 +25,7 @@ def test_scara_config_matches_paper_section_v(scara_config):
         0.001,
         40,
     )
-    p = cfg.controller_params()
+    p = controller_params(cfg)
     assert (p.lambda_, p.eta, p.theta, p.vartheta, p.k) == (10, 0.001, 750, 1, 1)
     np.testing.assert_allclose(p.omega0, np.pi / 14, rtol=1e-15)
     assert cfg.initial.q == [0.04, 0.05, 0.06]
@@ -49,7 +51,7 @@ def test_overrides_reach_the_config(scara_config):
         scara_config,
         ["controller.lambda=5", "disturbance.amplitude=[1,2,3]", "disturbance.start=3"],
     )
-    assert cfg.controller_params().lambda_ == 5
+    assert controller_params(cfg).lambda_ == 5
     assert cfg.disturbance.amplitude == [1, 2, 3]
     cfg = va.load_config(scara_config, {"simulation.duration": 2.0})
     assert cfg.simulation.duration == 2.0
@@ -65,10 +67,11 @@ def test_resolved_config_reloads_to_the_same_run(scara_config, tmp_path):
     cfg = va.load_config(scara_config, ["controller.k=2"])
     path = tmp_path / "elsewhere" / "config.yaml"
     path.parent.mkdir()
-    path.write_text(yaml.safe_dump(cfg.to_dict()))
+    path.write_text(yaml.safe_dump(resolved_dict(cfg)))
     again = va.load_config(path)
-    assert again.to_dict() == cfg.to_dict()
-    assert Path(again.to_dict()["robot"]["urdf"]).is_file()
+    assert resolved_dict(again) == resolved_dict(cfg)
+    assert resolved_dict(again)["controller"]["theta"] == 750.0  # every gain written out
+    assert Path(resolved_dict(again)["robot"]["urdf"]).is_file()
 
 
 @pytest.mark.parametrize(
@@ -146,7 +149,7 @@ def test_type_only_controller_block_takes_the_controllers_section(scara_config):
     import voltage_asmc.controllers.smc  # noqa: F401  (registers smc)
 
     cfg = va.load_config(scara_config, ["controller={type: smc}", "controllers.smc.gamma=7"])
-    assert cfg.controller_params().gamma == 7.0
+    assert controller_params(cfg).gamma == 7.0
 
 
 def test_switching_type_with_other_gains_says_how(scara_config):

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from voltage_asmc import ConfigError
-from voltage_asmc import config as C
+from voltage_asmc.signals import disturbance as C
 from voltage_asmc.signals.disturbance import Disturbance, Pulse, Sine, Step, make_disturbance
 
 # exactly representable times, so that the edges are tested exactly

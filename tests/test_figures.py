@@ -167,8 +167,8 @@ class _PIForFigures(Controller):
     Params = _PIParams
     logged = {"integral": "{q} s", "gains": "-"}
 
-    def __init__(self, params, ctx, file=None):
-        super().__init__(params, ctx, file)
+    def __init__(self, params, ctx):
+        super().__init__(params, ctx)
         self.integral = np.zeros(self.n)
 
     def reset(self):

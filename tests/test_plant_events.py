@@ -26,13 +26,13 @@ from scipy.linalg import expm
 
 import voltage_asmc as va
 from scara_model import analytic_D, urdf_params
-from voltage_asmc.config import MotorsConfig, NoDisturbance
+from voltage_asmc.config import MotorsConfig
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.model.integrators import RK4, SemiLinearRK4
 from voltage_asmc.model.motor import Motors
 from voltage_asmc.model.plant import ElectricRobot
 from voltage_asmc.model.robot import Robot
-from voltage_asmc.signals.disturbance import make_disturbance
+from voltage_asmc.signals.disturbance import NoDisturbance, make_disturbance
 
 ROOT = Path(__file__).resolve().parents[1]
 SCARA = ROOT / "configs" / "scara.yaml"

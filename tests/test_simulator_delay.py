@@ -15,12 +15,11 @@ import numpy as np
 import pytest
 
 import voltage_asmc as va
-from voltage_asmc.config import NoDisturbance
 from voltage_asmc.controllers import Controller, ControllerContext
 from voltage_asmc.controllers.base import ControllerParams
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.model.plant import DoubleIntegrator
-from voltage_asmc.signals.disturbance import make_disturbance
+from voltage_asmc.signals.disturbance import NoDisturbance, make_disturbance
 from voltage_asmc.signals.trajectory import Cosine
 from voltage_asmc.sim.simulator import run_loop
 

@@ -45,7 +45,8 @@ def test_log_every_must_be_a_positive_integer(bad):
 @pytest.mark.parametrize("every", [1, 3])
 def test_log_every_on_the_generic_stepper_path(every):
     """run_loop on a DoubleIntegrator (generic RK4 through derivative_into): same rows kept."""
-    from voltage_asmc.controllers import ControllerContext, make_controller, params_for
+    from voltage_asmc.controllers import ControllerContext, make_controller
+    from voltage_asmc.controllers.gains import params_for
     from voltage_asmc.model.plant import DoubleIntegrator
     from voltage_asmc.signals.disturbance import Disturbance
     from voltage_asmc.signals.trajectory import Cosine

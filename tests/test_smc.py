@@ -17,13 +17,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from voltage_asmc.config import config_from_dict
 from voltage_asmc.controllers import ControllerContext, available, make_controller
 from voltage_asmc.controllers.smc import SMCParams
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.model.plant import DoubleIntegrator
 from voltage_asmc.signals.disturbance import Sine, Step
 from voltage_asmc.signals.trajectory import Cosine
+from voltage_asmc.sim.load import config_from_dict
 from voltage_asmc.sim.simulator import run_loop
 
 TS = 1e-3

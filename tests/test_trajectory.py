@@ -14,8 +14,7 @@ import numpy as np
 import pytest
 
 from voltage_asmc import ConfigError
-from voltage_asmc.config import CosineTrajectory
-from voltage_asmc.signals.trajectory import Cosine, make_trajectory
+from voltage_asmc.signals.trajectory import Cosine, CosineTrajectory, make_trajectory
 
 
 def paper_trajectory(n: int = 3) -> Cosine:

@@ -19,8 +19,9 @@ import numpy as np
 import pytest
 import yaml
 
+from voltage_asmc import load_config
 from voltage_asmc.cli import main
-from voltage_asmc.config import load_config
+from voltage_asmc.controllers.gains import controller_params
 from voltage_asmc.sim.simulator import simulate
 from voltage_asmc.studies.tune import evaluate, run_tuning
 
@@ -92,7 +93,7 @@ def test_same_seed_gives_the_same_trials(study, tmp_path):
 def test_best_yaml_loads_and_reproduces_the_best_cost(study):
     _, outcome, out = study
     best = load_config(out / "best.yaml")  # a ready config
-    gains = best.controller_params().model_dump(by_alias=True)
+    gains = controller_params(best).model_dump(by_alias=True)
     for key, value in outcome.best_params.items():
         assert gains[key.split(".")[1]] == value
     assert best.simulation.duration == 28.0  # the full run, not the tuning run
@@ -153,7 +154,7 @@ def test_integer_gains_are_tuned_as_integers(tmp_path):
     done = run_tuning(config, 4, out_dir=tmp_path / "out")
     terms = [r["controller.terms"] for r in read_rows(tmp_path / "out")]
     assert terms[0] == "4" and all(t.isdigit() and 1 <= int(t) <= 8 for t in terms)
-    best = load_config(tmp_path / "out" / "best.yaml").controller_params()
+    best = controller_params(load_config(tmp_path / "out" / "best.yaml"))
     assert best.terms == done.best_params["controller.terms"]
 
 

@@ -19,10 +19,11 @@ import importlib
 from typing import Any
 
 from . import _legacy
-from .config import Config, load_config
+from .config import Config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
 from .model.robot import Robot
 from .results.result import Result, load_result
+from .sim.load import load_config
 from .sim.simulator import build, simulate
 
 __version__ = "0.1.0"

@@ -89,9 +89,9 @@ def simulate(
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
     metrics.json, figures/ and animation.html."""
-    from ..config import load_config
     from ..results.atomic import atomic_dir
     from ..results.figures import check_format
+    from ..sim.load import load_config
     from ..sim.simulator import build
     from ..sim.simulator import simulate as run
     from .progress import DelayedProgress
@@ -141,8 +141,8 @@ def compare(
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
-    from ..config import load_config
     from ..results.figures import check_format
+    from ..sim.load import load_config
     from ..studies.compare import (
         default_out_dir,
         parse_controllers,
@@ -185,10 +185,10 @@ def animate(
     fps: FpsOption = 30.0,
 ) -> None:
     """Make the HTML animation again from saved results, without simulating."""
-    from ..config import load_config
     from ..model.robot import Robot
     from ..results.animation import write_animation
     from ..results.result import load_result
+    from ..sim.load import load_config
 
     result = load_result(result_dir)
     robot = Robot.from_config(load_config(result_dir / "config.yaml"))
@@ -205,7 +205,7 @@ def validate(
     """Check a config and print the robot and the resolved parameters."""
     import yaml
 
-    from ..config import load_config
+    from ..sim.load import load_config, resolved_dict
     from ..sim.simulator import build
 
     cfg = load_config(config, overrides)
@@ -230,7 +230,7 @@ def validate(
         )
     out.print(table)
     out.print("resolved config:")
-    out.print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), markup=False, highlight=False)
+    out.print(yaml.safe_dump(resolved_dict(cfg), sort_keys=False), markup=False, highlight=False)
     out.print(f"[green]{config}: OK[/green]")
 
 

@@ -3,14 +3,19 @@
 >>> from voltage_asmc.controllers import available
 >>> "asmc" in available()
 True
+
+Turning a config's ``controller:`` / ``controllers:`` sections into validated gains
+and a controller is :mod:`voltage_asmc.controllers.gains`.
 """
 
 from __future__ import annotations
 
-from pydantic import ValidationError
+import difflib
+import warnings
+from typing import Any
 
 from ..errors import ConfigError
-from .base import Controller, ControllerContext, ControllerParams, Reference
+from .base import Controller, ControllerContext, ControllerParams, GainError, Reference
 
 REGISTRY: dict[str, type[Controller]] = {}
 
@@ -27,9 +32,9 @@ def available() -> list[str]:
 
 
 def controller_class(name: str, field: str = "controller.type", file=None) -> type[Controller]:
+    """The registered controller ``name``; else a :class:`ConfigError` naming ``field``
+    with a did-you-mean and the available names."""
     if name not in REGISTRY:
-        import difflib
-
         close = difflib.get_close_matches(name, REGISTRY, n=1)
         hint = f" Did you mean '{close[0]}'?" if close else ""
         raise ConfigError(
@@ -38,27 +43,28 @@ def controller_class(name: str, field: str = "controller.type", file=None) -> ty
     return REGISTRY[name]
 
 
-def params_for(section, field: str = "controller", file=None) -> ControllerParams:
-    """Validate a ``controller:`` section (type + gains) with that controller's model."""
-    from ..config import format_validation_error
+def make_controller(name: str, params: ControllerParams, ctx: ControllerContext) -> Controller:
+    """Build the registered controller ``name`` with validated ``params``.
 
-    data = dict(section.model_extra or {}) if hasattr(section, "model_extra") else dict(section)
-    name = section.type if hasattr(section, "type") else data.pop("type", "asmc")
-    cls = controller_class(name, f"{field}.type", file)
-    try:
-        return cls.Params.model_validate(data)
-    except ValidationError as exc:
-        sub, reason = format_validation_error(exc, cls.Params, section_model=cls.Params)
-        raise ConfigError(
-            f"{reason} (controller '{name}')", f"{field}.{sub}" if sub else field, file
-        ) from None
+    Raises:
+        ConfigError: ``name`` is not registered (field ``controller.type``).
+        ValueError: a gain does not fit ``ctx`` (:class:`GainError` names it).
+    """
+    return controller_class(name)(params, ctx)
 
 
-def make_controller(
-    name: str, params: ControllerParams, ctx: ControllerContext, file=None
-) -> Controller:
-    """Build a registered controller."""
-    return controller_class(name, file=file)(params, ctx, file)
+def __getattr__(name: str) -> Any:
+    if name == "params_for":  # its home is the gain resolution
+        warnings.warn(
+            "voltage_asmc.controllers.params_for is deprecated; import it from "
+            "voltage_asmc.controllers.gains",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        from .gains import params_for
+
+        return params_for
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 # Built-in controllers register themselves on import.
@@ -69,9 +75,10 @@ __all__ = [
     "Controller",
     "ControllerContext",
     "ControllerParams",
+    "GainError",
     "Reference",
     "available",
+    "controller_class",
     "make_controller",
-    "params_for",
     "register",
 ]

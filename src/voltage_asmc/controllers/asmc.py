@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..config import PerJointNonNegative, PerJointPositive
+from ..config.fields import PerJointNonNegative, PerJointPositive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 from .basis import BASES, make_basis
@@ -57,8 +57,8 @@ class ASMC(Controller):
         "Y_hat": "V",
     }
 
-    def __init__(self, params: ASMCParams, ctx, file=None):
-        super().__init__(params, ctx, file)
+    def __init__(self, params: ASMCParams, ctx):
+        super().__init__(params, ctx)
         self.lam = self.gain("lambda_")
         self.eta = self.gain("eta")
         self.theta = self.gain("theta")

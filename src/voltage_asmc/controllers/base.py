@@ -7,6 +7,12 @@ signal) and the reference sample, returns the commanded motor voltages U [V]
 laws, integrals) by one control period. It never sees the robot model or the
 motor constants.
 
+A controller knows nothing of config files: it gets its gains as a validated
+parameter model, turns each per-joint gain into an array of length n
+(:meth:`Controller.gain`) and raises plain :class:`ValueError` on a bad one
+(:class:`GainError` names the gain); the caller names the config field and file
+(:func:`voltage_asmc.controllers.gains.build_controller`).
+
 Internal states that should be logged are declared in :attr:`Controller.logged`
 (name -> unit, where ``{q}`` stands for the joint's unit, rad or m) and
 returned by :meth:`Controller.log_values` as arrays whose leading shape is
@@ -22,8 +28,22 @@ from typing import ClassVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from ..config import per_joint
+from ..config.fields import broadcast
 from .switching import Switching, make_switch
+
+
+class GainError(ValueError):
+    """A gain that does not fit the robot (e.g. a list of the wrong length).
+
+    Attributes:
+        key: The gain's key as written in a config (its alias, e.g. ``lambda``).
+        reason: What is wrong.
+    """
+
+    def __init__(self, key: str, reason: str):
+        self.key = key
+        self.reason = reason
+        super().__init__(f"gain '{key}': {reason}")
 
 
 class ControllerParams(BaseModel):
@@ -79,20 +99,25 @@ class Controller(ABC):
     #: controller may set it per instance (e.g. from its params)
     needs_acceleration: bool = False
 
-    def __init__(self, params: ControllerParams, ctx: ControllerContext, file=None):
+    def __init__(self, params: ControllerParams, ctx: ControllerContext):
         self.params = params
         self.ctx = ctx
         self.n = ctx.n
         self.Ts = ctx.control_period
-        self._file = file
         #: sign() of the law, or its boundary-layer replacement (SwitchingParams)
         self.switch = make_switch(getattr(params, "switching", "sign"), getattr(params, "phi", 0.0))
 
     def gain(self, name: str) -> np.ndarray:
-        """A per-joint gain as an array (n,), length-checked (field ``controller.<name>``)."""
+        """The per-joint gain ``name`` (a field of :attr:`Params`) as an array (n,).
+
+        Raises:
+            GainError: a list whose length is not n (naming the gain's config key).
+        """
         field = self.Params.model_fields[name]
-        key = field.alias or name
-        return per_joint(getattr(self.params, name), self.n, f"controller.{key}", file=self._file)
+        try:
+            return broadcast(getattr(self.params, name), self.n)
+        except ValueError as exc:
+            raise GainError(field.alias or name, str(exc)) from None
 
     @abstractmethod
     def reset(self) -> None:

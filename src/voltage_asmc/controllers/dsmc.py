@@ -40,7 +40,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..config import PerJointNonNegative, PerJointPositive
+from ..config.fields import PerJointNonNegative, PerJointPositive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 
@@ -74,8 +74,8 @@ class DSMC(Controller):
         "e_ddot": "{q}/s^2",
     }
 
-    def __init__(self, params: DSMCParams, ctx, file=None):
-        super().__init__(params, ctx, file)
+    def __init__(self, params: DSMCParams, ctx):
+        super().__init__(params, ctx)
         self.rho1 = self.gain("rho1")
         self.rho2 = self.gain("rho2")
         self.b1 = self.gain("b1")

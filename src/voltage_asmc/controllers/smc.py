@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from pydantic import Field
 
-from ..config import PerJointNonNegative, PerJointPositive
+from ..config.fields import PerJointNonNegative, PerJointPositive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 
@@ -36,8 +36,8 @@ class SMC(Controller):
     Params = SMCParams
     logged = {"s": "{q}/s"}
 
-    def __init__(self, params: SMCParams, ctx, file=None):
-        super().__init__(params, ctx, file)
+    def __init__(self, params: SMCParams, ctx):
+        super().__init__(params, ctx)
         self.lam = self.gain("lambda_")
         self.gamma = self.gain("gamma")
         self._log = {"s": np.zeros(self.n)}

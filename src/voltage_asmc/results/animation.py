@@ -336,10 +336,10 @@ def animation_html(result: Result, robot: Robot | None = None, fps: float = 30.0
 
 
 def robot_of(result: Result) -> Robot:
-    """The robot of a result's resolved config."""
-    from ..config import config_from_dict
+    """The robot of a result's resolved config (its schema is all the robot needs)."""
+    from ..config import parse_config
 
-    cfg = config_from_dict(dict(result.config))
+    cfg = parse_config(dict(result.config))
     return Robot.from_config(cfg)
 
 

@@ -328,6 +328,8 @@ def controller_states(result: Result) -> list[str]:
 
 def result_figures(result: Result) -> dict[str, Figure]:
     """Every figure of one run, name -> Figure (see the module docstring)."""
+    from ..controllers.asmc import ASMC  # its Legendre estimator has figures of its own
+
     figs = {
         "reference": reference_figure(result),
         "disturbance": disturbance_figure(result),
@@ -335,7 +337,7 @@ def result_figures(result: Result) -> dict[str, Figure]:
         "voltages": voltage_figure(result),
     }
     states = controller_states(result)
-    if result.controller == "asmc" and "P_hat" in states:
+    if result.controller == ASMC.name and "P_hat" in states:
         figs["legendre"] = legendre_figure(result)
         est = [k for k in ("eps_hat", "rho_hat") if k in states]
         if est:

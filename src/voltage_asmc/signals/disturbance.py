@@ -8,20 +8,80 @@ For the simulation loop every class also offers :meth:`Disturbance.evaluate_into
 (d at a scalar t written into a given array, no allocation where it matters)
 and :meth:`Disturbance.constant_until` (how long d stays at its value), so that
 a piecewise-constant d is evaluated only where it jumps, not at every RK4 stage.
+
+Each kind is registered in :data:`DISTURBANCES` with its own parameter model (the
+keys of ``disturbance: {type: <name>, ...}``); a new disturbance is one class with
+``name``, ``Params`` and ``from_config``, plus a ``DISTURBANCES.register`` call.
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
-from .. import config as C
-from ..config import per_joint
+from ..config.fields import PerJoint, PerJointNonNegative, PerJointPositive, Section, per_joint
+from .registry import Registry
+
+#: the disturbances of ``disturbance: {type: ...}``, by name
+DISTURBANCES = Registry("disturbance")
 
 
+class NoDisturbance(Section):
+    """``disturbance: none``."""
+
+    type: Literal["none"]
+
+
+class PulseDisturbance(Section):
+    """Rectangular pulse of ``amplitude`` [V] from ``start`` for ``width`` [s],
+    repeated every ``period`` [s] if given."""
+
+    type: Literal["pulse"]
+    amplitude: PerJoint = 2.0
+    start: PerJointNonNegative = 10.0
+    width: PerJointPositive = 2.0
+    period: PerJointPositive | None = None
+
+
+class StepDisturbance(Section):
+    type: Literal["step"]
+    amplitude: PerJoint = 2.0  # [V]
+    start: PerJointNonNegative = 10.0  # [s]
+
+
+class SineDisturbance(Section):
+    """d = offset + amplitude sin(2 pi frequency (t - start) + phase) for t >= start."""
+
+    type: Literal["sine"]
+    amplitude: PerJoint = 2.0  # [V]
+    frequency: PerJointPositive = 1.0  # [Hz]
+    phase: PerJoint = 0.0  # [rad]
+    offset: PerJoint = 0.0  # [V]
+    start: PerJointNonNegative = 0.0  # [s]
+
+
+def _per_joint(params, n: int, file: Path | None):
+    """name -> the per-joint value of ``params.<name>`` as an array (n,)."""
+
+    def pj(name: str) -> np.ndarray:
+        return per_joint(getattr(params, name), n, f"disturbance.{name}", file=file)
+
+    return pj
+
+
+@DISTURBANCES.register
 class Disturbance:
     """d(t) = 0."""
+
+    name = "none"
+    Params = NoDisturbance
+
+    @classmethod
+    def from_config(cls, params: NoDisturbance, n: int, file: Path | None = None) -> Disturbance:
+        return Disturbance(n)
 
     def __init__(self, n: int):
         self.n = n
@@ -44,8 +104,18 @@ class Disturbance:
         return math.inf if type(self) is Disturbance else t
 
 
+@DISTURBANCES.register
 class Pulse(Disturbance):
     """amplitude for start <= t < start + width (repeated every ``period`` if set)."""
+
+    name = "pulse"
+    Params = PulseDisturbance
+
+    @classmethod
+    def from_config(cls, params: PulseDisturbance, n: int, file: Path | None = None) -> Pulse:
+        pj = _per_joint(params, n, file)
+        period = None if params.period is None else pj("period")
+        return cls(pj("amplitude"), pj("start"), pj("width"), period)
 
     def __init__(self, amplitude, start, width, period=None):
         self.amplitude, self.start, self.width = amplitude, start, width
@@ -73,8 +143,17 @@ class Pulse(Disturbance):
         return max(t, _before(float(np.min(edges))))
 
 
+@DISTURBANCES.register
 class Step(Disturbance):
     """amplitude for t >= start."""
+
+    name = "step"
+    Params = StepDisturbance
+
+    @classmethod
+    def from_config(cls, params: StepDisturbance, n: int, file: Path | None = None) -> Step:
+        pj = _per_joint(params, n, file)
+        return cls(pj("amplitude"), pj("start"))
 
     def __init__(self, amplitude, start):
         self.amplitude, self.start = amplitude, start
@@ -88,8 +167,17 @@ class Step(Disturbance):
         return max(t, _before(float(ahead.min()))) if ahead.size else math.inf
 
 
+@DISTURBANCES.register
 class Sine(Disturbance):
     """offset + amplitude sin(2 pi f (t - start) + phase) for t >= start."""
+
+    name = "sine"
+    Params = SineDisturbance
+
+    @classmethod
+    def from_config(cls, params: SineDisturbance, n: int, file: Path | None = None) -> Sine:
+        pj = _per_joint(params, n, file)
+        return cls(pj("amplitude"), pj("frequency"), pj("phase"), pj("offset"), pj("start"))
 
     def __init__(self, amplitude, frequency, phase, offset, start):
         self.amplitude, self.frequency, self.phase = amplitude, frequency, phase
@@ -123,19 +211,7 @@ def _before(edge: float) -> float:
     return edge if math.isinf(edge) else edge - 1e-9 * max(1.0, abs(edge))
 
 
-def make_disturbance(cfg, n: int, file=None) -> Disturbance:
-    """The disturbance of ``disturbance:`` with per-joint values checked."""
-
-    def pj(name):
-        return per_joint(getattr(cfg, name), n, f"disturbance.{name}", file=file)
-
-    if isinstance(cfg, C.NoDisturbance):
-        return Disturbance(n)
-    if isinstance(cfg, C.PulseDisturbance):
-        period = None if cfg.period is None else pj("period")
-        return Pulse(pj("amplitude"), pj("start"), pj("width"), period)
-    if isinstance(cfg, C.StepDisturbance):
-        return Step(pj("amplitude"), pj("start"))
-    if isinstance(cfg, C.SineDisturbance):
-        return Sine(pj("amplitude"), pj("frequency"), pj("phase"), pj("offset"), pj("start"))
-    raise TypeError(f"unknown disturbance config {cfg!r}")
+def make_disturbance(cfg, n: int, file: Path | None = None) -> Disturbance:
+    """The disturbance of a ``disturbance:`` section (or a kind's params), per-joint
+    values checked; errors name ``disturbance.<key>`` and ``file``."""
+    return DISTURBANCES.make(cfg, n, file)

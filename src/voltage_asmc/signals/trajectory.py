@@ -2,17 +2,42 @@
 
 Eq. (31) of the paper: ``q_d = offset + A (1 - cos(2 pi t / T))`` with
 A = 0.6, T = 28 s, offset 0 on every joint.
+
+Each reference is registered in :data:`TRAJECTORIES` with its own parameter model
+(the keys of ``trajectory: {type: <name>, ...}``); a new one is one class with
+``name``, ``Params``, ``from_config``, ``__call__`` and ``bounds``, plus a
+``TRAJECTORIES.register`` call.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Literal
+
 import numpy as np
 
-from ..config import CosineTrajectory, per_joint
+from ..config.fields import PerJoint, PerJointPositive, Section, per_joint
+from .registry import Registry
+
+#: the references of ``trajectory: {type: ...}``, by name
+TRAJECTORIES = Registry("trajectory")
 
 
+class CosineTrajectory(Section):
+    """Eq. (31): q_d = offset + A (1 - cos(2 pi t / T))."""
+
+    type: Literal["cosine"] = "cosine"
+    amplitude: PerJoint = 0.6  # A [rad or m]
+    period: PerJointPositive = 28.0  # T [s]
+    offset: PerJoint = 0.0  # [rad or m]
+
+
+@TRAJECTORIES.register
 class Cosine:
     """q_d(t) = offset + A (1 - cos(w t)), w = 2 pi / T; per-joint A [rad|m], T [s]."""
+
+    name = "cosine"
+    Params = CosineTrajectory
 
     def __init__(self, amplitude: np.ndarray, period: np.ndarray, offset: np.ndarray):
         self.A = np.asarray(amplitude, dtype=float)
@@ -20,7 +45,7 @@ class Cosine:
         self.offset = np.asarray(offset, dtype=float)
 
     @classmethod
-    def from_config(cls, cfg: CosineTrajectory, n: int, file=None) -> Cosine:
+    def from_config(cls, cfg: CosineTrajectory, n: int, file: Path | None = None) -> Cosine:
         return cls(
             per_joint(cfg.amplitude, n, "trajectory.amplitude", file=file),
             per_joint(cfg.period, n, "trajectory.period", file=file),
@@ -50,6 +75,7 @@ class Cosine:
         return lo, hi
 
 
-def make_trajectory(cfg: CosineTrajectory, n: int, file=None) -> Cosine:
-    """The reference of ``trajectory:`` (only eq. (31)'s cosine so far)."""
-    return Cosine.from_config(cfg, n, file)
+def make_trajectory(cfg, n: int, file: Path | None = None):
+    """The reference of a ``trajectory:`` section (or a kind's params), per-joint values
+    checked; errors name ``trajectory.<key>`` and ``file``."""
+    return TRAJECTORIES.make(cfg, n, file)

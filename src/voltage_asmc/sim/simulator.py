@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import Config, per_joint
-from ..controllers import Controller, ControllerContext, Reference, make_controller
+from ..controllers import Controller, ControllerContext, Reference
+from ..controllers.gains import build_controller
 from ..errors import ConfigError, SimulationError
 from ..model.motor import Motors
 from ..model.perturbation import PlantEvent, payload_event, plant_robot
@@ -41,6 +42,7 @@ from ..results.result import Result
 from ..signals.disturbance import Disturbance, make_disturbance
 from ..signals.sensors import Sensors, make_sensors
 from ..signals.trajectory import make_trajectory
+from .load import resolved_dict
 
 Progress = Callable[[int, int], None]
 
@@ -81,7 +83,7 @@ def build(config: Config, robot: Robot | None = None) -> Setup:
         ctx = ControllerContext(
             n, config.simulation.control_period, motors.U_max, tuple(robot.names)
         )
-        controller = make_controller(config.controller.type, config.controller_params(), ctx, src)
+        controller = build_controller(config, ctx)
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
     _check_limits(robot, traj, q0, src)
@@ -387,6 +389,6 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
         joint_names=setup.robot.names,
         joint_types=[j.type for j in setup.robot.joints],
         controller=setup.controller.name,
-        config=cfg.to_dict(),
+        config=resolved_dict(cfg),
         metrics=metrics,
     )

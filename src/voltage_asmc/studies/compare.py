@@ -3,8 +3,8 @@
 Every controller runs on the same robot, motors, reference, disturbance,
 initial state and simulation settings; only ``controller:`` changes. Gains come
 from the config's ``controllers:`` section, one block per controller type
-(:meth:`Config.gains_for`: ``controllers.<name>``, else ``controller:`` if it
-is that type, else the paper's values). With the default names
+(:func:`~voltage_asmc.controllers.gains.gains_for`: ``controllers.<name>``, else
+``controller:`` if it is that type, else the paper's values). With the default names
 (asmc, smc, dsmc) on ``configs/scara.yaml`` this is the paper's Section V.
 
 On disk (:func:`write_comparison`, all or nothing)::
@@ -27,6 +27,7 @@ from pathlib import Path
 
 from ..config import Config
 from ..controllers import available, controller_class
+from ..controllers.gains import with_controller
 from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
 from ..results.figures import compare_figures, write_figures
@@ -79,22 +80,7 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
     Every block is validated before anything runs, so a typo in the last
     controller's gains fails at once.
     """
-    return {name: config.with_controller(name) for name in names}
-
-
-def _build(name: str, config: Config, base: Config):
-    from ..sim.simulator import build
-
-    try:
-        return build(config)
-    except ConfigError as exc:
-        # A gain of the wrong length is reported by the controller as
-        # 'controller.<key>'; name the block it really came from.
-        field = exc.field or ""
-        if field.startswith("controller.") and base.controller.type != name:
-            field = f"controllers.{name}." + field.removeprefix("controller.")
-            raise type(exc)(exc.reason, field, exc.file) from None
-        raise
+    return {name: with_controller(config, name) for name in names}
 
 
 def run_comparison(
@@ -111,10 +97,10 @@ def run_comparison(
         ConfigError: a bad name or gain block (before anything runs).
         SimulationError: a run diverged (the message names the controller).
     """
-    from ..sim.simulator import simulate
+    from ..sim.simulator import build, simulate
 
     configs = controller_configs(config, parse_controllers(list(names)))
-    setups = {name: _build(name, cfg, config) for name, cfg in configs.items()}
+    setups = {name: build(cfg) for name, cfg in configs.items()}
     results: dict[str, Result] = {}
     for name, setup in setups.items():
 

@@ -50,11 +50,13 @@ from typing import Any
 
 import yaml
 
-from ..config import Config, apply_overrides, config_from_dict
+from ..config import Config, apply_overrides
+from ..controllers.gains import controller_type, switch_controller
 from ..errors import ConfigError, VoltageAsmcError
 from ..model.robot import Robot
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
+from ..sim.load import config_from_dict
 from .sweep_spec import CONTROLLER_TYPE, Distribution, Run, Sweep, draw_samples, load_sweep
 
 __all__ = [
@@ -95,10 +97,8 @@ def run_data(base_data: dict, values: dict[str, Any], file: Path | None = None) 
     """
     data = copy.deepcopy(base_data)
     new_type = values.get(CONTROLLER_TYPE)
-    base_type = (data.get("controller") or {}).get("type", "asmc")
-    if new_type is not None and new_type != base_type:
-        gains = (data.get("controllers") or {}).get(new_type) or {}
-        data["controller"] = {**gains, "type": new_type}
+    if new_type is not None and new_type != controller_type(data):
+        data = switch_controller(data, new_type)
     return apply_overrides(data, values, file)
 
 
@@ -383,7 +383,7 @@ def _run(
     else:
         table.close()
     rows = table.finish()  # sorted by run id, rewritten atomically
-    controller = str((sw.base_data.get("controller") or {}).get("type", "asmc"))
+    controller = controller_type(sw.base_data)
     stats = summarize(rows, sw.grid_keys, controller, metric, joints)
     write_summary(out, stats, rows, sw, metric, joints, units)
     ok = sum(r["status"] == "ok" for r in rows)

@@ -20,14 +20,16 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ..config import (
-    _DISTURBANCES,
     Config,
-    _read_yaml,
-    config_from_dict,
     format_validation_error,
+    read_yaml,
+    resolve_base,
+    resolve_bases,
     unknown_key_message,
 )
 from ..errors import ConfigError
+from ..signals import SECTIONS
+from ..sim.load import config_from_dict, resolved_dict
 
 CONTROLLER_TYPE = "controller.type"
 
@@ -111,8 +113,8 @@ def _section_keys() -> dict[str, list[str] | None]:
             keys = {"type"}
             for cls in REGISTRY.values():
                 keys |= {fi.alias or n for n, fi in cls.Params.model_fields.items()}
-        elif name == "disturbance":
-            keys = {n for m in _DISTURBANCES for n in m.model_fields}
+        elif name in SECTIONS:
+            keys = set(SECTIONS[name].keys())
         elif isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel):
             keys = set(f.annotation.model_fields)
         else:  # a free mapping: its keys are checked by the config itself
@@ -154,10 +156,11 @@ class Sweep:
     file: Path
     spec: SweepSpec
     base: Path
-    base_data: dict
+    base_data: dict  # with the base's own ``base:`` chain merged in
     keys: list[str]  # swept keys: grid keys as written, then random keys sorted
     runs: list[Run]
     distributions: dict[str, Distribution] = field(default_factory=dict)
+    base_chain: list[Path] = field(default_factory=list)  # the configs the base extends
 
     @property
     def grid_keys(self) -> list[str]:
@@ -173,7 +176,9 @@ class Sweep:
         """What makes two sweeps the same (stored as DIR/sweep.yaml, checked on resume)."""
         return {
             "base": str(self.base),
-            "base_sha256": hashlib.sha256(self.base.read_bytes()).hexdigest(),
+            "base_sha256": hashlib.sha256(
+                b"".join(p.read_bytes() for p in [self.base, *self.base_chain])
+            ).hexdigest(),
             "spec": self.spec.model_dump(mode="json", exclude_none=True),
             "runs": len(self.runs),
         }
@@ -190,7 +195,7 @@ def draw_samples(
 
 def _base_values(base_data: dict, base: Path, keys: list[str], file: Path) -> dict[str, Any]:
     """The base config's resolved value of each dotted key (defaults included)."""
-    resolved = config_from_dict(base_data, base).to_dict()
+    resolved = resolved_dict(config_from_dict(base_data, base))
     out = {}
     for key in keys:
         node: Any = resolved
@@ -234,7 +239,7 @@ def load_sweep(path: str | Path) -> Sweep:
             (naming the sweep file and the field).
     """
     file = Path(path).resolve()
-    data = _read_yaml(file)
+    data = read_yaml(file)
     try:
         spec = SweepSpec.model_validate(data)
     except ValidationError as exc:
@@ -250,11 +255,8 @@ def load_sweep(path: str | Path) -> Sweep:
         _check_key(key, "random", file)
         if key in spec.grid:
             raise ConfigError("a key is either in 'grid:' or in 'random:', not both", key, file)
-    base = Path(spec.base).expanduser()
-    base = (base if base.is_absolute() else file.parent / base).resolve()
-    if not base.is_file():
-        raise ConfigError(f"base config not found ({base})", "base", file)
-    base_data = _read_yaml(base)
+    base = resolve_base(spec.base, file)
+    base_data, chain = resolve_bases(read_yaml(base), base)
     keys = list(spec.grid) + sorted(dists)
     points = [
         dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
@@ -270,4 +272,4 @@ def load_sweep(path: str | Path) -> Sweep:
         Run(i, {**point, **sample})
         for i, (point, sample) in enumerate(itertools.product(points, samples))
     ]
-    return Sweep(file, spec, base, base_data, keys, runs, dists)
+    return Sweep(file, spec, base, base_data, keys, runs, dists, chain)

@@ -73,13 +73,14 @@ from ..config import (
     Config,
     TuneConfig,
     TuneRange,
-    _read_yaml,
     apply_overrides,
-    config_from_dict,
     per_joint,
+    read_config_data,
 )
+from ..controllers.gains import controller_params
 from ..errors import ConfigError, VoltageAsmcError
 from ..results.atomic import atomic_dir
+from ..sim.load import config_from_dict, resolved_dict
 from .sweep import Task, cached_robot, connect, run_one, run_tasks
 
 TERMS = ("iae", "effort", "chattering")
@@ -194,7 +195,7 @@ def _require_optuna() -> None:
 
 def _load(config: str | Path) -> tuple[Path, dict, Config]:
     file = Path(config).resolve()
-    data = _read_yaml(file)
+    data = read_config_data(file)
     cfg = config_from_dict(data, file)
     if cfg.tune is None:
         raise ConfigError(
@@ -219,7 +220,7 @@ def _distributions(ranges: dict[str, TuneRange]) -> dict:
 
 def _own_gains(cfg: Config, ranges: dict[str, TuneRange]) -> dict[str, Any]:
     """The config's own value of each tuned gain (the baseline trial)."""
-    gains = cfg.to_dict()["controller"]
+    gains = controller_params(cfg).model_dump(mode="json", by_alias=True)
     out = {}
     for key, r in ranges.items():
         value = gains[key.split(".", 1)[1]]
@@ -238,7 +239,7 @@ def _own_gains(cfg: Config, ranges: dict[str, TuneRange]) -> dict[str, Any]:
 
 def _identity(cfg: Config) -> str:
     """What a resumed study must share with this run (config minus trials and seed)."""
-    data = cfg.to_dict()
+    data = resolved_dict(cfg)
     data["tune"] = {k: v for k, v in data["tune"].items() if k not in ("trials", "seed")}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 

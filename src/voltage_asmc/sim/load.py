@@ -1,0 +1,64 @@
+"""The complete config check: the schema, then every registered kind's parameters.
+
+:mod:`voltage_asmc.config` checks a config against its schema only; the keys of
+``trajectory:`` and ``disturbance:`` belong to the registered signal kinds
+(:mod:`voltage_asmc.signals`) and the gains to the registered controllers
+(:mod:`voltage_asmc.controllers.gains`). This module puts the three together, so
+that a bad value anywhere in a config is reported when it is loaded (by
+``voltage-asmc validate`` too), not when the run starts. Lengths of per-joint lists
+are checked later, when the robot is known (:func:`voltage_asmc.sim.simulator.build`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..config import Config, parse_config, read_config
+from ..config.loading import Overrides
+from ..controllers import gains
+from ..signals import SECTIONS
+
+
+def check_config(cfg: Config) -> Config:
+    """Validate what the schema leaves to the registries: the trajectory and
+    disturbance parameters, every controller gain, the ``tune:`` ranges.
+
+    Raises:
+        ConfigError: naming the field and the config file.
+    """
+    for section, registry in SECTIONS.items():
+        registry.params(getattr(cfg, section), cfg.source)
+    gains.check_gains(cfg)
+    return cfg
+
+
+def config_from_dict(data: dict, source: str | Path | None = None) -> Config:
+    """Validate plain data (of the file ``source``, if any) into a :class:`Config`:
+    the schema, the signal parameters and the gains. Raises :class:`ConfigError`."""
+    return check_config(parse_config(data, source))
+
+
+def load_config(path: str | Path, overrides: Overrides = None) -> Config:
+    """Read a YAML config (and its ``base:`` chain), apply ``--set`` style overrides,
+    and validate all of it.
+
+    Args:
+        path: The YAML file. Relative paths inside it are relative to its folder.
+        overrides: ``["controller.lambda=5", ...]`` or ``{"controller.lambda": 5}``.
+
+    Raises:
+        ConfigError: malformed YAML, unknown key, wrong type or non-physical value,
+            naming the file and the field.
+    """
+    return check_config(read_config(path, overrides))
+
+
+def resolved_dict(cfg: Config) -> dict[str, Any]:
+    """The resolved config as plain data: paths absolute, every gain and signal
+    parameter given (what a result's ``config.yaml`` holds; it reloads to the same run)."""
+    data = cfg.to_dict()
+    for section, registry in SECTIONS.items():
+        data[section] = registry.resolved(getattr(cfg, section), cfg.source)
+    data.update(gains.resolved_gains(cfg))
+    return data
