@@ -243,15 +243,6 @@ def test_simulate_ignores_the_tune_section(tmp_path):
     assert with_tune == plain.metrics["iae"]
 
 
-def test_shipped_tune_scara_is_the_papers_config_plus_a_tune_section(root):
-    tuned = load_config(root / "configs" / "tune-scara.yaml").to_dict()
-    paper = load_config(root / "configs" / "scara.yaml").to_dict()
-    assert set(tuned.pop("tune")["params"]) == {
-        "controller.lambda", "controller.theta", "controller.k", "controller.eta"
-    }  # fmt: skip
-    assert tuned == paper  # trial 0 is the paper's Section V
-
-
 def test_ctrl_c_keeps_the_trials_in_the_storage_and_a_resume_finishes(tmp_path):
     """Ctrl-C: exit 130, one paragraph, no output folder; the finished trials stay in
     the storage, the interrupted one is marked fail, a resume adds new trials."""

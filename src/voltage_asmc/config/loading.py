@@ -10,7 +10,9 @@ from ``other.yaml`` (a path relative to the file that names it; chains are
 allowed): the file's mappings are merged key by key into the base's, recursively,
 and anything else (a value, a list) replaces the base's. A mapping whose ``type``
 differs from the base's replaces it whole, since its keys belong to another kind
-(``controller: {type: smc}`` does not inherit the ASMC gains of its base).
+(``controller: {type: smc}`` does not inherit the ASMC gains of its base). A
+relative path a base gives (``robot.urdf``, ``output.dir``) stays relative to the
+base's own folder.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from pydantic import ValidationError
 
 from ..errors import ConfigError
 from .messages import format_validation_error
-from .schema import Config
+from .schema import PATH_FIELDS, Config
 from .tune import check_tune_duration
 
 #: the key of a config (or sweep file) that names the config it extends
@@ -104,6 +106,18 @@ def _other_kind(base: dict, child: dict) -> bool:
     return "type" in base and "type" in child and base["type"] != child["type"]
 
 
+def _absolute_paths(data: dict, file: Path) -> dict:
+    """``data`` of ``file`` with its relative path values made absolute (``PATH_FIELDS``)."""
+    out = dict(data)
+    for section, key in PATH_FIELDS:
+        block = out.get(section)
+        if isinstance(block, dict) and isinstance(block.get(key), str):
+            path = Path(block[key]).expanduser()
+            if not path.is_absolute():
+                out[section] = {**block, key: str((file.parent / path).resolve())}
+    return out
+
+
 def resolve_bases(data: dict, file: Path | None) -> tuple[dict, list[Path]]:
     """``data`` (of ``file``) merged over its ``base:`` chain, and the chain's files
     (nearest base first; empty without a ``base:``).
@@ -122,7 +136,7 @@ def resolve_bases(data: dict, file: Path | None) -> tuple[dict, list[Path]]:
             raise ConfigError(f"the base chain loops back to {parent} ({names})", BASE, here)
         chain.append(parent)
         current, here = read_yaml(parent), parent
-        layers.append(current)
+        layers.append(_absolute_paths(current, parent))
     merged: dict = {}
     for layer in reversed(layers):
         merged = merge(merged, {k: v for k, v in layer.items() if k != BASE})

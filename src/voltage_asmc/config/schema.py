@@ -71,6 +71,10 @@ class MotorsConfig(Section):
     U_max: PerJointPositive = 40.0  # voltage limit [V]
 
 
+#: (section, key) of the config values that are paths, relative to the config file's folder
+PATH_FIELDS: tuple[tuple[str, str], ...] = (("robot", "urdf"), ("output", "dir"))
+
+
 class KindSection(BaseModel):
     """A section whose ``type`` picks a registered kind; the other keys are that kind's
     parameters (kept as extras here, validated by the kind's own model)."""
