@@ -17,9 +17,9 @@ import yaml
 import voltage_asmc as va
 from voltage_asmc.errors import ConfigError, SimulationError
 from voltage_asmc.results.metrics import METRICS
+from voltage_asmc.sim.load import resolved_dict
 from voltage_asmc.studies.engine import (
     Task,
-    base_controller_type,
     cached_robot,
     cluster,
     metric_column,
@@ -126,7 +126,7 @@ def test_a_task_may_carry_a_validated_config(base):
     _, source = base
     cfg = va.load_config(source, ["controller.lambda=5.0"])
     record = run_one(Task(0, cfg, returns="result"))
-    assert record.ok and record.result.config == cfg.to_dict()
+    assert record.ok and record.result.config == resolved_dict(cfg)
     with pytest.raises(ValueError, match="takes no values"):
         Task(0, cfg, values={"controller.lambda": 3.0})
 
@@ -159,8 +159,6 @@ def test_small_rules():
     assert columns[:3] == [f"{names[0]}_a", f"{names[0]}_b", f"{names[1]}_a"]  # metric-major
     assert len(columns) == 2 * len(names) and metric_column("iae", "a") == "iae_a"
     assert one_line("bad\n  value\tx ") == "bad value x"
-    assert base_controller_type({}) == base_controller_type({"controller": None}) == "asmc"
-    assert base_controller_type({"controller": {"type": "smc"}}) == "smc"
     with cluster(None) as client:
         assert client is None
     assert list(run_tasks([], jobs=4)) == []

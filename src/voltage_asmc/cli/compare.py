@@ -32,8 +32,8 @@ def compare(
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
-    from ..config import load_config
     from ..results.figures import check_format
+    from ..sim.load import load_config
     from ..studies.compare import (
         default_out_dir,
         parse_controllers,

@@ -20,7 +20,7 @@ def animate(
     fps: FpsOption = 30.0,
 ) -> None:
     """Make the HTML animation again from saved results, without simulating."""
-    from ..results.folder import reanimate
+    from ..sim.replay import reanimate
 
     path = reanimate(result_dir, out_file, fps)
     out.print(f"animation written to {path}")
@@ -33,7 +33,7 @@ def validate(
     """Check a config and print the robot and the resolved parameters."""
     import yaml
 
-    from ..config import load_config
+    from ..sim.load import load_config, resolved_dict
     from ..sim.simulator import build
     from .tables import motors_table
 
@@ -42,7 +42,7 @@ def validate(
     out.print(setup.robot.describe())
     out.print(motors_table(setup.robot.names, setup.motors))
     out.print("resolved config:")
-    out.print(yaml.safe_dump(cfg.to_dict(), sort_keys=False), markup=False, highlight=False)
+    out.print(yaml.safe_dump(resolved_dict(cfg), sort_keys=False), markup=False, highlight=False)
     out.print(f"[green]{config}: OK[/green]")
 
 

@@ -28,9 +28,9 @@ def simulate(
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
     metrics.json, figures/ and animation.html."""
-    from ..config import load_config
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
+    from ..sim.load import load_config
     from ..sim.simulator import build
     from ..sim.simulator import simulate as run
     from .progress import DelayedProgress

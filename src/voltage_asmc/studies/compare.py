@@ -3,8 +3,8 @@
 Every controller runs on the same robot, motors, reference, disturbance,
 initial state and simulation settings; only ``controller:`` changes. Gains come
 from the config's ``controllers:`` section, one block per controller type
-(:meth:`Config.gains_for`: ``controllers.<name>``, else ``controller:`` if it
-is that type, else the paper's values). With the default names
+(:func:`~voltage_asmc.controllers.gains.gains_for`: ``controllers.<name>``, else
+``controller:`` if it is that type, else the paper's values). With the default names
 (asmc, smc, dsmc) on ``configs/scara.yaml`` this is the paper's Section V.
 
 On disk (:func:`write_comparison`, all or nothing)::
@@ -28,6 +28,7 @@ from pathlib import Path
 
 from ..config import Config
 from ..controllers import available, controller_class
+from ..controllers.gains import with_controller
 from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
 from ..results.folder import output_dir, write_run
@@ -90,23 +91,16 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
     Every block is validated before anything runs, so a typo in the last
     controller's gains fails at once.
     """
-    return {name: config.with_controller(name) for name in names}
+    return {name: with_controller(config, name) for name in names}
 
 
-def _check_builds(name: str, config: Config, base: Config) -> None:
-    """Build the run's setup once, so that a bad gain fails before anything runs."""
+def _check_builds(configs: Iterable[Config]) -> None:
+    """Build every run's setup once, so that a gain that does not fit the robot (a
+    list of the wrong length) fails before anything runs."""
     from ..sim.simulator import build
 
-    try:
+    for config in configs:
         build(config, robot=cached_robot(config))
-    except ConfigError as exc:
-        # A gain of the wrong length is reported by the controller as
-        # 'controller.<key>'; name the block it really came from.
-        field = exc.field or ""
-        if field.startswith("controller.") and base.controller.type != name:
-            field = f"controllers.{name}." + field.removeprefix("controller.")
-            raise type(exc)(exc.reason, field, exc.file) from None
-        raise
 
 
 def _failure(name: str, record: RunRecord) -> Exception:
@@ -134,8 +128,7 @@ def run_comparison(
         SimulationError: a run diverged (the message names the controller).
     """
     configs = controller_configs(config, parse_controllers(list(names)))
-    for name, cfg in configs.items():
-        _check_builds(name, cfg, config)
+    _check_builds(configs.values())
     order = list(configs)
     tasks = [Task(i, cfg, returns="result") for i, cfg in enumerate(configs.values())]
 

@@ -32,7 +32,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
-from ..config import Config, apply_overrides, config_from_dict
+from ..config import Config, apply_overrides
+from ..controllers.gains import controller_type, switch_controller
 from ..errors import ConfigError, SimulationError, VoltageAsmcError
 from ..results.metrics import METRICS
 
@@ -47,11 +48,6 @@ CONTROLLER_TYPE = "controller.type"
 RunProgress = Callable[[int, int, int], None]
 
 
-def base_controller_type(data: dict) -> str:
-    """The controller type of config data (``controller.type``, default ``asmc``)."""
-    return str((data.get("controller") or {}).get("type", "asmc"))
-
-
 def run_data(base_data: dict, values: dict[str, Any], file: Path | None = None) -> dict:
     """The config data of one run: the base with the run's values applied.
 
@@ -63,9 +59,8 @@ def run_data(base_data: dict, values: dict[str, Any], file: Path | None = None) 
     """
     data = copy.deepcopy(base_data)
     new_type = values.get(CONTROLLER_TYPE)
-    if new_type is not None and new_type != base_controller_type(data):
-        gains = (data.get("controllers") or {}).get(new_type) or {}
-        data["controller"] = {**gains, "type": new_type}
+    if new_type is not None and new_type != controller_type(data):
+        data = switch_controller(data, new_type)
     return apply_overrides(data, values, file)
 
 
@@ -111,6 +106,8 @@ class Task:
 
     def config(self) -> Config:
         """The run's validated config (raises ConfigError for a bad value)."""
+        from ..sim.load import config_from_dict
+
         if isinstance(self.data, Config):
             return self.data
         source = None if self.source is None else Path(self.source)

@@ -46,12 +46,13 @@ from pathlib import Path
 
 import yaml
 
-from ..config import config_from_dict
+from ..controllers.gains import controller_type
 from ..errors import ConfigError, VoltageAsmcError
 from ..model.robot import Robot
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
-from .engine import Task, base_controller_type, cached_robot, cluster, run_data, run_tasks
+from ..sim.load import config_from_dict
+from .engine import Task, cached_robot, cluster, run_data, run_tasks
 from .sweep_spec import Distribution, Run, Sweep, draw_samples, load_sweep
 
 __all__ = [
@@ -187,7 +188,7 @@ def _run(
     finally:
         table.close()
     rows = table.finish()  # sorted by run id, rewritten atomically
-    stats = summarize(rows, sw.grid_keys, base_controller_type(sw.base_data), metric, joints)
+    stats = summarize(rows, sw.grid_keys, controller_type(sw.base_data), metric, joints)
     write_summary(out, stats, rows, sw, metric, joints, units)
     ok = sum(r["status"] == "ok" for r in rows)
     return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)

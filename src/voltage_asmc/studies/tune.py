@@ -64,9 +64,11 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Config, TuneRange, _read_yaml, config_from_dict, per_joint
+from ..config import Config, TuneRange, per_joint, read_config_data
+from ..controllers.gains import controller_params
 from ..errors import ConfigError, VoltageAsmcError
 from ..results.folder import output_dir
+from ..sim.load import config_from_dict
 from . import tune_study
 from .engine import RunRecord, Task, cached_robot, cluster, one_line, run_one, run_tasks
 from .tune_cost import TrialCost, given_reference, measured_reference, raw_terms, trial_cost
@@ -93,7 +95,7 @@ class TuneInterrupted(VoltageAsmcError):
 
 def _load(config: str | Path) -> tuple[Path, dict, Config]:
     file = Path(config).resolve()
-    data = _read_yaml(file)
+    data = read_config_data(file)
     cfg = config_from_dict(data, file)
     if cfg.tune is None:
         raise ConfigError(
@@ -146,7 +148,7 @@ class _Tuning:
 
 def _own_gains(cfg: Config, ranges: dict[str, TuneRange]) -> dict[str, Any]:
     """The config's own value of each tuned gain (the baseline trial)."""
-    gains = cfg.to_dict()["controller"]
+    gains = controller_params(cfg).model_dump(mode="json", by_alias=True)
     out = {}
     for key, r in ranges.items():
         value = gains[key.split(".", 1)[1]]

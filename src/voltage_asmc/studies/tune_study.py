@@ -20,6 +20,7 @@ import numpy as np
 
 from ..config import Config, TuneRange
 from ..errors import ConfigError
+from ..sim.load import resolved_dict
 from .tune_cost import TERMS, TrialCost
 
 
@@ -45,7 +46,7 @@ def distributions(ranges: dict[str, TuneRange]) -> dict:
 
 def study_identity(cfg: Config) -> str:
     """What a resumed study must share with this run (config minus trials and seed)."""
-    data = cfg.to_dict()
+    data = resolved_dict(cfg)
     data["tune"] = {k: v for k, v in data["tune"].items() if k not in ("trials", "seed")}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
