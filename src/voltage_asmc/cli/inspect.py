@@ -33,8 +33,8 @@ def validate(
     """Check a config and print the robot and the resolved parameters."""
     import yaml
 
+    from ..sim import build
     from ..sim.load import load_config, resolved_dict
-    from ..sim.simulator import build
     from .tables import motors_table
 
     cfg = load_config(config, overrides)

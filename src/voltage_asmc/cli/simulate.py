@@ -30,9 +30,9 @@ def simulate(
     metrics.json, figures/ and animation.html."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
+    from ..sim import build
+    from ..sim import simulate as run
     from ..sim.load import load_config
-    from ..sim.simulator import build
-    from ..sim.simulator import simulate as run
     from .progress import DelayedProgress
     from .tables import metrics_table
 

@@ -97,7 +97,7 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
 def _check_builds(configs: Iterable[Config]) -> None:
     """Build every run's setup once, so that a gain that does not fit the robot (a
     list of the wrong length) fails before anything runs."""
-    from ..sim.simulator import build
+    from ..sim import build
 
     for config in configs:
         build(config, robot=cached_robot(config))

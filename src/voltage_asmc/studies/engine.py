@@ -36,6 +36,8 @@ from ..config import Config, apply_overrides
 from ..controllers.gains import controller_type, switch_controller
 from ..errors import ConfigError, SimulationError, VoltageAsmcError
 from ..results.metrics import METRICS
+from ..sim import build, simulate
+from ..sim.load import config_from_dict
 
 if TYPE_CHECKING:
     from ..model.robot import Robot
@@ -106,8 +108,6 @@ class Task:
 
     def config(self) -> Config:
         """The run's validated config (raises ConfigError for a bad value)."""
-        from ..sim.load import config_from_dict
-
         if isinstance(self.data, Config):
             return self.data
         source = None if self.source is None else Path(self.source)
@@ -183,8 +183,6 @@ def run_one(task: Task, progress: Callable[[int, int], None] | None = None) -> R
 
     ``progress(done, total)`` is handed to the simulation (samples of the run).
     """
-    from ..sim.simulator import build, simulate
-
     start = time.perf_counter()
     metrics: dict[str, float] = {}
     result = exception = None
