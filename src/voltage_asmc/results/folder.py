@@ -1,0 +1,65 @@
+"""Result folders: where a config's outputs go, and one run's complete folder.
+
+A run's folder (:func:`write_run`; :func:`write_run_folder`: all or nothing)::
+
+    DIR/config.yaml, timeseries.npz, timeseries.csv, metrics.json   (Result.write)
+    DIR/figures/        the run's figures (optional)
+    DIR/animation.html  the 3-D animation (optional)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from .atomic import atomic_dir
+
+if TYPE_CHECKING:
+    from ..config import Config
+    from ..model.robot import Robot
+    from .result import Result
+
+
+def output_dir(config: Config, suffix: str = "") -> Path:
+    """``output.dir`` of the config (relative to its file), with ``suffix`` appended to
+    the folder's name: ``-compare``, ``-tune``... sit beside, not inside, the folder
+    ``simulate`` replaces."""
+    target = config.resolve_path(config.output.dir)
+    return target.with_name(f"{target.name}{suffix}") if suffix else target
+
+
+def write_run(
+    result: Result,
+    folder: Path,
+    robot: Robot | None = None,
+    *,
+    fmt: str | None = "png",
+    fps: float | None = 30.0,
+) -> None:
+    """Write one run into the existing ``folder`` (not atomic by itself): the result
+    files, ``figures/`` in ``fmt`` (png | svg | pdf; ``None`` for none) and
+    ``animation.html`` at ``fps`` [1/s] (``None`` for none; it needs the run's ``robot``)."""
+    result.write(folder)
+    if fmt is not None:
+        from .figures import write_figures
+
+        write_figures(result, folder / "figures", fmt)
+    if fps is not None:
+        from .animation import write_animation
+
+        write_animation(result, folder / "animation.html", robot, fps)
+
+
+def write_run_folder(
+    result: Result,
+    folder: str | Path,
+    robot: Robot | None = None,
+    *,
+    fmt: str | None = "png",
+    fps: float | None = 30.0,
+) -> Path:
+    """:func:`write_run` all or nothing: everything is written inside one temporary
+    folder that replaces ``folder`` at the end. Returns the resolved folder."""
+    with atomic_dir(folder) as tmp:
+        write_run(result, tmp, robot, fmt=fmt, fps=fps)
+    return Path(folder).resolve()
