@@ -180,3 +180,10 @@ def test_robots_lists_arms(capsys):
 def test_unknown_option_is_a_usage_error(scara_config, capsys):
     code, _, stderr = run(["simulate", str(scara_config), "--bogus"], capsys)
     assert code == 2 and "--bogus" in stderr and "Traceback" not in stderr
+
+
+def test_version_is_the_packages(capsys):
+    import voltage_asmc
+
+    code, stdout, _ = run(["--version"], capsys)
+    assert code == 0 and stdout == f"voltage-asmc {voltage_asmc.__version__}\n"

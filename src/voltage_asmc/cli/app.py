@@ -10,12 +10,12 @@ with code 3; nothing is written in either case.
 from __future__ import annotations
 
 import sys
+from importlib.metadata import PackageNotFoundError, version
 from typing import Annotated
 
 import typer
 from rich.markup import escape
 
-from .. import __version__
 from ..errors import VoltageAsmcError
 from .compare import compare
 from .console import err, out
@@ -35,9 +35,18 @@ for command in (simulate, compare, animate, validate, sweep, tune, robots):
     app.command()(command)
 
 
+def package_version() -> str:
+    """The version of the installed distribution (pyproject.toml's; the package's
+    ``__version__`` is the same, and the CLI does not import the package's top)."""
+    try:
+        return version("voltage-asmc")
+    except PackageNotFoundError:  # a source tree on sys.path, never installed
+        return "unknown"
+
+
 def _version(value: bool) -> None:
     if value:
-        out.print(f"voltage-asmc {__version__}")
+        out.print(f"voltage-asmc {package_version()}")
         raise typer.Exit()
 
 
