@@ -24,9 +24,7 @@ import base64
 import gzip
 import json
 import math
-import os
 import struct
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,8 +33,9 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConfigError, RobotError
-from .result import Result
 from ..model.robot import Robot
+from .atomic import atomic_write_bytes
+from .result import Result
 
 #: meshcat's default perspective camera field of view [deg] (three.js PerspectiveCamera)
 _FOV_DEG = 75.0
@@ -350,19 +349,5 @@ def write_animation(
     path = Path(path)
     html = animation_html(result, robot, fps)
     path.parent.mkdir(parents=True, exist_ok=True)
-    _atomic_write_bytes(path, html.encode("utf-8"))
+    atomic_write_bytes(path, html.encode("utf-8"))
     return path.resolve()
-
-
-def _atomic_write_bytes(path: Path, content: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(content)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a page is meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

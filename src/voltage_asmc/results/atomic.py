@@ -1,26 +1,79 @@
-"""Write a directory completely or not at all."""
+"""Write a file or a directory completely or not at all.
+
+Everything is first written under a temporary name beside the target (same folder, so
+same file system) and then renamed onto it: a reader sees the old target or the new
+one, never a part, and a failure while writing leaves the target as it was and no
+temporary behind. The temporary is created like any new file or folder (mode 0666 or
+0777 less the process umask), so the target gets the permissions a plain ``open`` or
+``mkdir`` would give it. Atomic against a crash of the process, not a power loss (no
+fsync).
+"""
 
 from __future__ import annotations
 
 import os
+import secrets
 import shutil
-import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import IO, Any
+
+_TRIES = 100
+
+
+def _temporary(target: Path, kind: str, create: Callable[[Path], Any]) -> tuple[Path, Any]:
+    """Create a fresh ``.<name>.<kind>-<random>`` beside ``target`` with ``create``."""
+    for _ in range(_TRIES):
+        tmp = target.with_name(f".{target.name}.{kind}-{secrets.token_hex(4)}")
+        try:
+            return tmp, create(tmp)
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free temporary name beside {target}")
+
+
+@contextmanager
+def atomic_file(path: str | Path, mode: str = "w") -> Iterator[IO]:
+    """Yield a file opened for writing (``mode`` ``"w"`` or ``"wb"``) under a temporary
+    name beside ``path``; on success it replaces ``path``, on any error it is removed
+    and ``path`` is left as it was. The folder of ``path`` must exist."""
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode must be 'w' or 'wb', got {mode!r}")
+    path = Path(path)
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0)
+    # 0o666 through os.open: the kernel applies the umask, as for any new file
+    tmp, fd = _temporary(path, "tmp", lambda p: os.open(p, flags, 0o666))
+    try:
+        with os.fdopen(fd, mode) as f:
+            yield f
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_file`)."""
+    with atomic_file(path, "wb") as f:
+        f.write(data)
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (see :func:`atomic_file`)."""
+    with atomic_file(path, "w") as f:
+        f.write(text)
 
 
 @contextmanager
 def atomic_dir(target: str | Path) -> Iterator[Path]:
     """Yield a fresh temporary folder beside ``target``; on success it replaces
-    ``target`` (an existing one is swapped out, then removed); on any error
-    it is deleted and ``target`` is left as it was."""
+    ``target`` (an existing one is swapped out, then removed); on any error it is
+    deleted and ``target`` is left as it was. Missing parent folders are created."""
     target = Path(target).resolve()
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.partial-", dir=target.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private (0700); results are not
+    # 0o777 through os.mkdir: the umask applies, as for any new folder
+    tmp, _ = _temporary(target, "partial", lambda p: os.mkdir(p, 0o777))
     try:
         yield tmp
     except BaseException:
@@ -34,16 +87,3 @@ def atomic_dir(target: str | Path) -> Iterator[Path]:
     os.rename(tmp, target)
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
-
-
-def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write a text file through a temporary file in the same folder."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

@@ -425,4 +425,3 @@ def _claim(out: Path, sw: Sweep, resume: bool) -> None:
             )
         return
     atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
-    os.chmod(marker, 0o644)  # mkstemp made it private

@@ -9,15 +9,13 @@ value. Failed runs are counted, not averaged.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..results.atomic import atomic_write_text
+from ..results.atomic import atomic_file, atomic_write_text
 from ..results.metrics import METRICS
 from .sweep_spec import CONTROLLER_TYPE as CONTROLLER_KEY
 
@@ -205,14 +203,8 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
     axes[0, 0].legend(handles, controllers, title="controller", fontsize=8, loc="best")
     axes[0, 0].set_title(f"{metric} of the ok runs")
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(prefix=".summary.", suffix=".png", dir=path.parent)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=110, format="png")
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        Path(tmp).unlink(missing_ok=True)
+    with atomic_file(path, "wb") as f:
+        fig.savefig(f, dpi=110, format="png")
 
 
 def write_summary(
@@ -226,5 +218,4 @@ def write_summary(
 ) -> None:
     """Write ``summary.md`` and ``summary.png`` into ``out`` (each atomically)."""
     atomic_write_text(out / "summary.md", markdown(stats, rows, sweep, metric, joints, units))
-    os.chmod(out / "summary.md", 0o644)  # mkstemp made it private
     boxplot(out / "summary.png", stats, metric, joints, units)

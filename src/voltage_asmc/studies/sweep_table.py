@@ -34,7 +34,7 @@ class SweepTable:
         self.path = path
         self.header = header
         self._rows = rows
-        self._fd: int | None = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        self._fd: int | None = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
 
     @classmethod
     def open(cls, path: str | Path, header: list[str], *, resume: bool) -> SweepTable:
@@ -115,7 +115,6 @@ class SweepTable:
         self.close()
         ordered = [self._rows[k] for k in sorted(self._rows)]
         atomic_write_text(self.path, "".join(csv_line(r) for r in [self.header, *ordered]))
-        os.chmod(self.path, 0o644)  # mkstemp made it private
         return [dict(zip(self.header, r, strict=True)) for r in ordered]
 
 
