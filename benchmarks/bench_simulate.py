@@ -43,7 +43,7 @@ from scipy.integrate import solve_ivp
 import voltage_asmc as va
 import voltage_asmc.model.plant as plant_module
 from voltage_asmc.controllers import Reference
-from voltage_asmc.sim.simulator import build
+from voltage_asmc.sim import build
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = [ROOT / "configs" / "scara.yaml", ROOT / "configs" / "ur5.yaml"]

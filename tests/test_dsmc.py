@@ -31,7 +31,7 @@ from voltage_asmc.controllers.dsmc import DSMCParams
 from voltage_asmc.model.plant import DoubleIntegrator
 from voltage_asmc.signals.disturbance import Disturbance, Step
 from voltage_asmc.signals.trajectory import Cosine
-from voltage_asmc.sim.simulator import run_loop
+from voltage_asmc.sim import LoopOptions, run_loop
 
 TS = 1e-3
 N = 3
@@ -48,7 +48,7 @@ def run_dsmc(q0, d=0.0, duration=12.5, **params):
     traj = Cosine(np.full(N, A), np.full(N, PERIOD), np.zeros(N))
     dist = Step(np.full(N, d), np.zeros(N)) if d else Disturbance(N)
     x0 = plant.initial_state(np.asarray(q0, dtype=float), np.zeros(N))
-    t, sig, _ = run_loop(plant, ctrl, traj, dist, ctx.U_max, x0, duration, TS, TS)
+    t, sig, _ = run_loop(plant, ctrl, traj, dist, ctx.U_max, x0, LoopOptions(duration, TS, TS))
     return ctrl, t, sig
 
 
@@ -173,9 +173,8 @@ def test_anti_windup_clamps_u_internal_at_u_max(anti_windup):
     ctrl = make_controller("dsmc", DSMCParams(anti_windup=anti_windup), ctx)
     traj = Cosine(np.array([0.6]), np.array([28.0]), np.zeros(1))
     x0 = plant.initial_state(np.array([-0.3]), np.zeros(1))
-    t, sig, _ = run_loop(
-        plant, ctrl, traj, Step(np.array([2.0]), np.zeros(1)), ctx.U_max, x0, 1.0, TS, TS
-    )
+    dist = Step(np.array([2.0]), np.zeros(1))
+    t, sig, _ = run_loop(plant, ctrl, traj, dist, ctx.U_max, x0, LoopOptions(1.0, TS, TS))
     peak = np.abs(sig["U_internal"]).max()
     np.testing.assert_array_less(np.abs(sig["U"]), 0.5 + 1e-12)  # applied U is saturated
     if anti_windup:

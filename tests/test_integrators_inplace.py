@@ -12,7 +12,7 @@ import voltage_asmc as va
 from voltage_asmc.model.integrators import RK4, SemiLinearRK4, rk4_step
 from voltage_asmc.model.plant import DoubleIntegrator, Plant
 from voltage_asmc.signals.disturbance import Disturbance, Pulse, Sine
-from voltage_asmc.sim.simulator import build
+from voltage_asmc.sim import build
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 H = 5e-4

@@ -25,7 +25,7 @@ import pytest
 
 from scara_model import analytic_D, urdf_params
 from voltage_asmc import ConfigError, load_config
-from voltage_asmc.sim.simulator import build, simulate
+from voltage_asmc.sim import build, simulate
 
 ROOT = Path(__file__).parents[1]
 SCARA = ROOT / "configs" / "scara.yaml"

@@ -22,7 +22,7 @@ from voltage_asmc.errors import ConfigError
 from voltage_asmc.model.plant import DoubleIntegrator
 from voltage_asmc.signals.disturbance import make_disturbance
 from voltage_asmc.signals.trajectory import Cosine
-from voltage_asmc.sim.simulator import run_loop
+from voltage_asmc.sim import run_loop
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 TS = 1e-3

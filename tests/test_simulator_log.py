@@ -49,7 +49,7 @@ def test_log_every_on_the_generic_stepper_path(every):
     from voltage_asmc.model.plant import DoubleIntegrator
     from voltage_asmc.signals.disturbance import Disturbance
     from voltage_asmc.signals.trajectory import Cosine
-    from voltage_asmc.sim.simulator import run_loop
+    from voltage_asmc.sim import run_loop
 
     n = 2
     ctx = ControllerContext(n, 1e-3, np.full(n, 40.0))

@@ -24,7 +24,7 @@ from voltage_asmc.errors import ConfigError
 from voltage_asmc.model.plant import DoubleIntegrator
 from voltage_asmc.signals.disturbance import Sine, Step
 from voltage_asmc.signals.trajectory import Cosine
-from voltage_asmc.sim.simulator import run_loop
+from voltage_asmc.sim import LoopOptions, run_loop
 
 TS = 1e-3
 N = 3
@@ -40,7 +40,9 @@ def run_smc(disturbance, gamma=10.0, lam=10.0, duration=1.2):
     traj = Cosine(np.full(N, 0.6), np.full(N, 28.0), np.zeros(N))
     x0 = plant.initial_state(Q0, QD0)
     # RK4 is exact on a double integrator with a held U and a constant d
-    t, sig, _ = run_loop(plant, ctrl, traj, disturbance, ctx.U_max, x0, duration, TS, TS)
+    t, sig, _ = run_loop(
+        plant, ctrl, traj, disturbance, ctx.U_max, x0, LoopOptions(duration, TS, TS)
+    )
     return t, sig
 
 

@@ -50,7 +50,7 @@ def _smc_chattering(switching: str, phi: float, d: float = 4.0, gamma: float = 1
     from voltage_asmc.model.plant import DoubleIntegrator
     from voltage_asmc.signals.disturbance import Step
     from voltage_asmc.signals.trajectory import Cosine
-    from voltage_asmc.sim.simulator import run_loop
+    from voltage_asmc.sim import LoopOptions, run_loop
 
     n, Ts = 1, 1e-3
     plant = DoubleIntegrator(n)
@@ -60,7 +60,7 @@ def _smc_chattering(switching: str, phi: float, d: float = 4.0, gamma: float = 1
     traj = Cosine(np.zeros(n), np.full(n, 28.0), np.zeros(n))  # regulate to 0
     x0 = plant.initial_state(np.array([-0.05]), np.zeros(n))
     dist = Step(np.full(n, d), np.zeros(n))
-    t, sig, _ = run_loop(plant, ctrl, traj, dist, ctx.U_max, x0, 2.0, Ts, Ts)
+    t, sig, _ = run_loop(plant, ctrl, traj, dist, ctx.U_max, x0, LoopOptions(2.0, Ts, Ts))
     after = t >= 0.5  # |s(0)| / (Gamma - d) = 0.083 s: well past reaching
     U = sig["U"][after, 0]
     chat = np.abs(np.diff(U)).sum() / (t[after][-1] - t[after][0])

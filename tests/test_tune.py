@@ -21,7 +21,7 @@ import yaml
 
 from voltage_asmc.cli import main
 from voltage_asmc.config import load_config
-from voltage_asmc.sim.simulator import simulate
+from voltage_asmc.sim import simulate
 from voltage_asmc.studies.tune import evaluate, run_tuning
 
 ROOT = Path(__file__).parents[1]

@@ -23,7 +23,7 @@ from .config import Config, load_config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
 from .model.robot import Robot
 from .results.result import Result, load_result
-from .sim.simulator import build, simulate
+from .sim import build, simulate
 
 __version__ = "0.1.0"
 

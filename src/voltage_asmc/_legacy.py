@@ -26,7 +26,7 @@ MOVED: dict[str, str] = {
     "sensors": "signals.sensors",
     "basis": "controllers.basis",
     "switching": "controllers.switching",
-    "simulator": "sim.simulator",
+    "simulator": "sim",
     "result": "results.result",
     "metrics": "results.metrics",
     "figures": "results.figures",

@@ -92,8 +92,8 @@ def simulate(
     from ..config import load_config
     from ..results.atomic import atomic_dir
     from ..results.figures import check_format
-    from ..sim.simulator import build
-    from ..sim.simulator import simulate as run
+    from ..sim import build
+    from ..sim import simulate as run
     from .progress import DelayedProgress
 
     check_format(fmt)
@@ -102,7 +102,6 @@ def simulate(
     target = out_dir if out_dir is not None else cfg.resolve_path(cfg.output.dir)
     with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
         result = run(setup, progress=bar)
-    result.metrics["joint_units"] = result.units["q"]
     # Everything is written inside one temporary folder, moved into place at the end.
     with atomic_dir(target) as tmp:
         result.write(tmp)
@@ -206,7 +205,7 @@ def validate(
     import yaml
 
     from ..config import load_config
-    from ..sim.simulator import build
+    from ..sim import build
 
     cfg = load_config(config, overrides)
     setup = build(cfg)

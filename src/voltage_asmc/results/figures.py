@@ -37,6 +37,7 @@ from cycler import cycler
 from matplotlib.figure import Figure
 
 from .result import Result
+from .signals import SIGNALS
 
 FORMATS = ("png", "svg", "pdf")
 
@@ -71,8 +72,8 @@ STYLE = {
     "axes.formatter.limits": (-3, 4),
 }
 
-#: Signals of the plant and the reference (everything else a controller logged).
-PLANT_SIGNALS = {"q", "q_dot", "q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d", "Ia"}
+#: Signals of the plant, the reference and the voltages (everything else a controller logged).
+PLANT_SIGNALS = frozenset(SIGNALS)
 
 #: Decimate long series to at most this many points per line, keeping the
 #: min and max of each bucket (chattering stays visible, SVG/PDF stay small).

@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from .atomic import atomic_dir
+from .signals import SIGNALS, joint_units
 
 
 @dataclass
@@ -53,16 +54,26 @@ class Result:
     def n(self) -> int:
         return len(self.joint_names)
 
+    def unit(self, name: str) -> list[str]:
+        """The units of signal ``name``, one per joint: its entry in ``units``, else the
+        registry's (:mod:`voltage_asmc.results.signals`) for the joints' units, else ``-``."""
+        if name in self.units:
+            return self.units[name]
+        signal = SIGNALS.get(name)
+        q_units = self.units.get("q", ["-"] * self.n)
+        return joint_units(signal.unit if signal is not None else "-", q_units)
+
     def columns(self) -> tuple[list[str], np.ndarray]:
         """CSV header names (with units) and the matching (N, columns) table."""
         names, cols = ["t [s]"], [self.t[:, None]]
         for key, arr in self.signals.items():
+            units = self.unit(key)
             lead = arr.shape[1:-1]
             flat = arr.reshape(len(self.t), -1, self.n)
             for j, idx in enumerate(np.ndindex(*lead) if lead else [()]):
                 tag = f"[{','.join(map(str, idx))}]" if idx else ""
                 for i, joint in enumerate(self.joint_names):
-                    names.append(f"{key}{tag}.{joint} [{self.units[key][i]}]")
+                    names.append(f"{key}{tag}.{joint} [{units[i]}]")
                 cols.append(flat[:, j, :])
         return names, np.hstack(cols)
 

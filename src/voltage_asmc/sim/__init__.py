@@ -1,10 +1,22 @@
-"""The closed loop: build a setup from a config, run the sampled loop, ``simulate``."""
+"""The closed loop: build a setup from a config, run the sampled loop, ``simulate``.
+
+* :mod:`.setup`: :class:`Setup` and :func:`build` (config -> plant, controller, ...);
+* :mod:`.options`: :class:`LoopOptions` (the ``simulation:`` section as one object);
+* :mod:`.loop`: :func:`run_loop`, the sampled loop, and its parts;
+* :mod:`.log`: the loop's preallocated log;
+* :mod:`.run`: :func:`simulate` (loop + metrics -> :class:`~voltage_asmc.results.Result`).
+"""
 
 from __future__ import annotations
 
-from .simulator import Setup, build, run_loop, simulate
+from .loop import Progress, run_loop
+from .options import LoopOptions
+from .run import simulate
+from .setup import Setup, build
 
 __all__ = [
+    "LoopOptions",
+    "Progress",
     "Setup",
     "build",
     "run_loop",

@@ -83,7 +83,7 @@ def controller_configs(config: Config, names: Iterable[str]) -> dict[str, Config
 
 
 def _build(name: str, config: Config, base: Config):
-    from ..sim.simulator import build
+    from ..sim import build
 
     try:
         return build(config)
@@ -111,7 +111,7 @@ def run_comparison(
         ConfigError: a bad name or gain block (before anything runs).
         SimulationError: a run diverged (the message names the controller).
     """
-    from ..sim.simulator import simulate
+    from ..sim import simulate
 
     configs = controller_configs(config, parse_controllers(list(names)))
     setups = {name: _build(name, cfg, config) for name, cfg in configs.items()}
@@ -126,7 +126,6 @@ def run_comparison(
             result = simulate(setup, progress=report)
         except SimulationError as exc:
             raise SimulationError(f"controller '{name}': {exc}", exc.time, exc.joint) from None
-        result.metrics["joint_units"] = result.units["q"]
         results[name] = result
     return results
 

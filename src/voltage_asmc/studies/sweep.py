@@ -146,7 +146,7 @@ def run_one(task: Task) -> dict[str, Any]:
     Returns {run_id, status ('ok' | 'failed'), error, metrics: {column: value},
     wall_time_s} where metric columns are ``<metric>_<joint name>``.
     """
-    from ..sim.simulator import build, simulate
+    from ..sim import build, simulate
 
     start = time.perf_counter()
     metrics: dict[str, float] = {}
@@ -159,7 +159,6 @@ def run_one(task: Task) -> dict[str, Any]:
             for joint, value in zip(result.joint_names, result.metrics[name], strict=True):
                 metrics[f"{name}_{joint}"] = value
         if task.keep_dir is not None:
-            result.metrics["joint_units"] = result.units["q"]
             result.save(Path(task.keep_dir))
     except VoltageAsmcError as exc:  # a diverging run, a bad value: recorded, the sweep goes on
         status, error = "failed", str(exc)

@@ -1,0 +1,237 @@
+"""The sampled closed loop: controller with zero-order hold, RK4 plant.
+
+At each control instant t_k = k Ts (k = 0..N) the controller reads the measured q,
+q_dot (and the plant's acceleration if it asks for it) and the reference sample, and
+returns U_cmd; the applied U = clip(U_cmd, +-U_max) is held while the plant is
+integrated from t_k to t_{k+1} by ``Ts / step`` fixed RK4 steps, the disturbance d(t)
+being evaluated at every stage. Every ``log_every``-th sample (and the last) is logged
+into rows preallocated from N (:class:`~voltage_asmc.sim.log.Log`); nothing else
+survives a step.
+
+The plant is advanced in place by its ``rk4_stepper`` (for the ElectricRobot a fused
+RK4 with one ABA call and two small matrix-vector products per stage); the controller
+is evaluated once per control period; time-only signals (the reference, the logged d)
+are evaluated vectorised. The per-sample path allocates nothing the controller does
+not, and screens the state for divergence with one dot product.
+
+Beyond the paper (each off by default, and then costing one test per sample): the
+controller may read the plant through a sensor model (``sensors:``,
+:mod:`voltage_asmc.signals.sensors`), its voltage may reach the plant
+``simulation.input_delay`` later (:class:`DelayLine`, Remark 1), and the plant may
+change at a control sample (:class:`EventSchedule`, ``plant.payload``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Sequence
+
+import numpy as np
+
+from ..controllers import Controller, Reference
+from ..errors import SimulationError
+from ..model.perturbation import PlantEvent
+from ..model.plant import Plant
+from ..signals.disturbance import Disturbance
+from ..signals.sensors import Sensors
+from .log import Log
+from .options import LoopOptions
+
+Progress = Callable[[int, int], None]
+#: (k, U_cmd, U): write the voltage applied on [t_k, t_{k+1}) [V] into U
+InputPath = Callable[[int, np.ndarray, np.ndarray], None]
+#: x -> (q, q_dot) as the controller reads them [rad|m, rad/s|m/s]
+Measurement = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+#: reference samples evaluated per vectorised call of the trajectory
+REFERENCE_BLOCK = 1024
+
+
+def reference_samples(
+    trajectory: Callable, samples: int, control_period: float, block: int = REFERENCE_BLOCK
+) -> Iterator[Reference]:
+    """The reference at t_k = k Ts for k = 0..samples, evaluated in blocks of ``block``
+    samples (a function of time only, so one vectorised call serves many samples)."""
+    for start in range(0, samples + 1, block):
+        t = np.arange(start, min(start + block, samples + 1)) * control_period
+        yield from map(Reference, *trajectory(t))
+
+
+class DelayLine:
+    """The commands in flight (Remark 1): a FIFO of ``delay_samples`` D >= 1 commands.
+
+    Slot k % D holds the command of t_{k-D} (zero before the first one arrives).
+    """
+
+    def __init__(self, delay_samples: int, n: int):
+        self.delay_samples = delay_samples
+        self._slots = np.zeros((delay_samples, n))
+
+    def shift(self, k: int, command: np.ndarray, out: np.ndarray) -> None:
+        """Put the command of t_k [V] in and write the one of t_{k-D} into ``out``."""
+        slot = self._slots[k % self.delay_samples]
+        out[:] = slot
+        slot[:] = command
+
+
+def input_path(U_max: np.ndarray, delay_samples: int, n: int) -> InputPath:
+    """From the controller's command to the applied voltage: |U| <= U_max [V], then the
+    :class:`DelayLine` if ``delay_samples`` > 0. Chosen once, so that a run without a
+    delay pays nothing for it."""
+    hi = np.asarray(U_max, dtype=float)
+    lo = -hi
+
+    def saturate(k: int, U_cmd: np.ndarray, U: np.ndarray) -> None:
+        np.minimum(U_cmd, hi, out=U)  # np.clip, without its overhead
+        np.maximum(U, lo, out=U)
+
+    if delay_samples == 0:
+        return saturate
+    line = DelayLine(delay_samples, n)
+    clipped = np.zeros(n)
+
+    def saturate_and_delay(k: int, U_cmd: np.ndarray, U: np.ndarray) -> None:
+        np.minimum(U_cmd, hi, out=clipped)
+        np.maximum(clipped, lo, out=clipped)
+        line.shift(k, clipped, U)
+
+    return saturate_and_delay
+
+
+def measurement(sensors: Sensors | None, n: int) -> Measurement:
+    """What the controller reads from the state x: its own copies of the plant's q,
+    q_dot, or the sensor model's output."""
+    if sensors is not None:
+        return lambda x: sensors.measure(x[:n], x[n : 2 * n])
+
+    def exact(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        qv = x[: 2 * n].copy()  # a copy: the controller may keep what it is given
+        return qv[:n], qv[n:]
+
+    return exact
+
+
+class EventSchedule:
+    """Plant changes, each applied at the first control sample t_k >= its time, before
+    the controller reads that sample. All are undone first (last one first), so a run
+    always starts on the nominal plant.
+
+    Attributes:
+        next_sample: The control sample of the next change (-1: none left).
+    """
+
+    def __init__(self, events: Sequence[PlantEvent], control_period: float):
+        for ev in reversed(list(events)):
+            ev.undo()
+        self._pending = sorted(events, key=lambda ev: ev.time)
+        self._samples = [int(np.ceil(ev.time / control_period - 1e-9)) for ev in self._pending]
+        self._next = 0
+        self.next_sample = self._samples[0] if self._pending else -1
+
+    def apply_due(self, k: int) -> int:
+        """Apply every change due at sample k; return the sample of the next one."""
+        while k == self.next_sample:
+            self._pending[self._next].apply()
+            self._next += 1
+            more = self._next < len(self._pending)
+            self.next_sample = self._samples[self._next] if more else -1
+        return self.next_sample
+
+
+class DivergenceGuard:
+    """Stops a run whose state is not finite or whose |q_dot| exceeds ``max_speed``.
+
+    The loop screens with one dot product: x.x <= :attr:`bound` means every entry is
+    finite and every |q_dot| <= max_speed; only otherwise is :meth:`check` called.
+    """
+
+    def __init__(self, max_speed: float, names: list[str], n: int):
+        self.max_speed = max_speed  # [rad/s or m/s]
+        self.bound = max_speed**2
+        self.names, self.n = names, n
+
+    def check(self, x: np.ndarray, t: float) -> None:
+        """Raise a SimulationError naming t [s] and the joint if x has diverged."""
+        n, v = self.n, x[self.n : 2 * self.n]
+        if np.isfinite(x).all() and np.abs(v).max() <= self.max_speed:
+            return
+        bad = ~np.isfinite(x)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0]) % n
+            what = "a state became NaN or infinite"
+        else:
+            i = int(np.argmax(np.abs(v)))
+            what = f"|q_dot| = {abs(v[i]):.3g} exceeds simulation.max_speed = {self.max_speed:g}"
+        raise SimulationError(
+            f"the simulation diverged at t = {t:.4f} s in joint '{self.names[i]}': {what}. "
+            f"Lower the gains, shorten simulation.step, or check the motor constants.",
+            t,
+            self.names[i],
+        )
+
+
+def run_loop(
+    plant: Plant,
+    controller: Controller,
+    trajectory: Callable,
+    disturbance: Disturbance,
+    U_max: np.ndarray,
+    x0: np.ndarray,
+    options: LoopOptions,
+    *,
+    sensors: Sensors | None = None,
+    events: Sequence[PlantEvent] = (),
+    progress: Progress | None = None,
+) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
+    """Run the sampled closed loop on any :class:`Plant` from x0 with U_max [V].
+
+    Beyond the paper (defaults: none of them): with ``sensors`` the controller sees
+    ``sensors.measure(q, q_dot)`` instead of the plant's q, q_dot (logged as q_meas,
+    q_dot_meas); ``events`` change the plant during the run (:class:`EventSchedule`);
+    ``options.delay_samples`` delays the applied voltage (:class:`DelayLine`).
+    ``progress(k, N)`` is called about 200 times.
+
+    Returns (t, signals, rk4_steps): the times [s] of the kept samples, the logged
+    signals (:meth:`Log.signals`) and the number of RK4 steps taken.
+    """
+    n, Ts = plant.n, options.control_period
+    N, sub = options.samples, options.substeps
+    if sensors is not None:
+        sensors.reset()
+    log = Log(plant, controller, options.logged_samples(), Ts, measured=sensors is not None)
+    schedule = EventSchedule(events, Ts)
+    actuate = input_path(U_max, options.delay_samples, n)
+    measure = measurement(sensors, n)
+    guard = DivergenceGuard(options.max_speed, options.names(n), n)
+    stepper = plant.rk4_stepper(np.asarray(x0, dtype=float), Ts / sub, disturbance)
+    x = stepper.x  # live view of the state, advanced in place
+    U = np.zeros(n)  # the applied voltage [V], held over each period
+    needs_acc, shape, bound = controller.needs_acceleration, (n,), guard.bound
+    next_event, next_logged = schedule.next_sample, log.next_sample
+    report = max(1, (N + 1) // 200)
+    for k, ref in enumerate(reference_samples(trajectory, N, Ts)):
+        t = k * Ts
+        if k == next_event:  # a plant change takes effect from this sample on
+            next_event = schedule.apply_due(k)
+        q_m, v_m = measure(x)
+        acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
+        U_cmd = np.asarray(controller.compute(t, q_m, v_m, ref, acc), dtype=float)
+        if U_cmd.shape != shape:
+            raise SimulationError(
+                f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
+                t,
+            )
+        actuate(k, U_cmd, U)
+        if k == next_logged:
+            next_logged = log.record(x, U_cmd, U, q_m, v_m, t)
+        if k == N:
+            break
+        stepper.set_input(U)
+        stepper.advance(t, sub)
+        if not x.dot(x) <= bound:  # see DivergenceGuard
+            guard.check(x, t + Ts)
+        if progress is not None and k % report == 0:
+            progress(k, N)
+    if progress is not None:
+        progress(N, N)
+    t_log, signals = log.signals(trajectory, disturbance)
+    return t_log, signals, N * sub

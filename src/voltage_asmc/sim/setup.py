@@ -1,0 +1,105 @@
+"""Build a closed loop from a config: robot, motors, plant, controller, reference,
+disturbance, sensors, plant events and the initial state, in data-flow order.
+
+The reference and the initial q are checked against the joints' URDF limits here, so
+that a bad config fails before anything runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config import Config, per_joint
+from ..controllers import Controller, ControllerContext, make_controller
+from ..errors import ConfigError
+from ..model.motor import Motors
+from ..model.perturbation import PlantEvent, payload_event, plant_robot
+from ..model.plant import ElectricRobot, Plant
+from ..model.robot import Robot
+from ..signals.disturbance import Disturbance, make_disturbance
+from ..signals.sensors import Sensors, make_sensors
+from ..signals.trajectory import make_trajectory
+
+
+@dataclass
+class Setup:
+    """Everything a config builds, in data-flow order."""
+
+    config: Config
+    robot: Robot
+    motors: Motors
+    plant: Plant
+    controller: Controller
+    trajectory: Callable
+    disturbance: Disturbance
+    x0: np.ndarray
+    #: what the controller measures (None: the plant's q, q_dot; ``sensors:``)
+    sensors: Sensors | None = None
+    #: plant changes during the run (``plant.payload``)
+    events: list[PlantEvent] = field(default_factory=list)
+
+
+def build(config: Config, robot: Robot | None = None) -> Setup:
+    """config -> robot + motors -> plant, controller, reference, disturbance.
+
+    ``robot``: the config's robot if already loaded (a sweep worker caches it).
+    """
+    src = config.source
+    robot = Robot.from_config(config) if robot is None else robot
+    n = robot.n
+    try:
+        motors = Motors.from_config(config.motors, n, file=src)
+        traj = make_trajectory(config.trajectory, n, file=src)
+        dist = make_disturbance(config.disturbance, n, file=src)
+        q0 = per_joint(config.initial.q, n, "initial.q", file=src)
+        v0 = per_joint(config.initial.q_dot, n, "initial.q_dot", file=src)
+        i0 = per_joint(config.initial.Ia, n, "initial.Ia", file=src)
+        ctx = ControllerContext(
+            n, config.simulation.control_period, motors.U_max, tuple(robot.names)
+        )
+        controller = make_controller(config.controller.type, config.controller_params(), ctx, src)
+    except ConfigError as exc:
+        raise exc.with_file(src) if src else exc from None
+    _check_limits(robot, traj, q0, src)
+    # the plant simulates the robot as changed by the 'plant:' section
+    pc = config.plant
+    try:
+        plant = ElectricRobot(
+            plant_robot(robot, pc, src),
+            motors,
+            per_joint(pc.friction_viscous, n, "plant.friction_viscous", file=src),
+            per_joint(pc.friction_coulomb, n, "plant.friction_coulomb", file=src),
+            pc.coulomb_smoothing,
+        )
+        events = [payload_event(plant.model, pc.payload, src)] if pc.payload else []
+        Ts = config.simulation.control_period
+        sensors = make_sensors(config.sensors, [j.type for j in robot.joints], Ts, src)
+    except ConfigError as exc:
+        raise exc.with_file(src) if src else exc from None
+    x0 = plant.initial_state(q0, v0, {"Ia": i0})
+    return Setup(config, robot, motors, plant, controller, traj, dist, x0, sensors, events)
+
+
+def _check_limits(robot: Robot, traj, q0: np.ndarray, src) -> None:
+    """Raise a ConfigError if the reference's range or q0 [rad|m] leaves a joint's URDF
+    limits (1e-12 of slack for round-off)."""
+    lo, hi = traj.bounds()
+    for i, j in enumerate(robot.joints):
+        if lo[i] < j.lower - 1e-12 or hi[i] > j.upper + 1e-12:
+            raise ConfigError(
+                f"the reference of joint '{j.name}' spans [{lo[i]:g}, {hi[i]:g}] {j.unit}, "
+                f"outside its URDF limits [{j.lower:g}, {j.upper:g}]; change trajectory "
+                f"amplitude/offset",
+                "trajectory",
+                src,
+            )
+        if not (j.lower - 1e-12 <= q0[i] <= j.upper + 1e-12):
+            raise ConfigError(
+                f"initial q of joint '{j.name}' = {q0[i]:g} {j.unit} is outside its limits "
+                f"[{j.lower:g}, {j.upper:g}]",
+                "initial.q",
+                src,
+            )
