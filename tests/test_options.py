@@ -1,0 +1,77 @@
+"""LoopOptions (sim/options.py) and the ``simulation:`` fields it is built from."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import voltage_asmc as va
+from voltage_asmc.errors import ConfigError
+from voltage_asmc.sim import LoopOptions
+
+CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
+
+
+def test_from_config_takes_the_simulation_section():
+    cfg = va.load_config(
+        CONFIG,
+        {"simulation.duration": 2.0, "simulation.log_every": 3, "simulation.input_delay": 0.004},
+    )
+    opts = LoopOptions.from_config(cfg.simulation, ["a", "b", "c"])
+    assert opts == LoopOptions(2.0, 1e-3, 5e-4, 1e3, 3, 4, ("a", "b", "c"))
+    assert (opts.samples, opts.substeps) == (2000, 2) == (cfg.simulation.samples, 2)
+    assert opts.names(3) == ["a", "b", "c"]
+    with pytest.raises(AttributeError):
+        opts.duration = 1.0  # frozen
+
+
+def test_default_names_and_the_kept_samples():
+    opts = LoopOptions(0.1, 1e-3, 1e-3, log_every=30)
+    assert opts.names(2) == ["joint1", "joint2"]
+    np.testing.assert_array_equal(opts.logged_samples(), [0, 30, 60, 90, 100])
+    np.testing.assert_array_equal(LoopOptions(0.1, 1e-3, 1e-3).logged_samples(), range(101))
+    # the last sample is kept once even when log_every divides N
+    np.testing.assert_array_equal(
+        LoopOptions(0.1, 1e-3, 1e-3, log_every=50).logged_samples(), [0, 50, 100]
+    )
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"duration": 0.0}, "duration must be > 0"),
+        ({"step": -1e-3}, "step must be > 0"),
+        ({"log_every": 0}, "log_every must be a positive integer"),
+        ({"log_every": 2.5}, "log_every must be a positive integer"),
+        ({"delay_samples": -1}, "delay_samples must be a non-negative integer"),
+    ],
+)
+def test_bad_options_are_refused(kwargs, match):
+    base = {"duration": 1.0, "control_period": 1e-3, "step": 5e-4}
+    with pytest.raises(ValueError, match=match):
+        LoopOptions(**{**base, **kwargs})
+
+
+def test_log_every_one_is_the_default():
+    assert va.load_config(CONFIG).simulation.log_every == 1
+
+
+@pytest.mark.parametrize("bad", ["0", "-3", "2.5"])
+def test_log_every_must_be_a_positive_integer(bad):
+    with pytest.raises(ConfigError, match="log_every"):
+        va.load_config(CONFIG, [f"simulation.log_every={bad}"])
+
+
+@pytest.mark.parametrize(
+    ("delay", "match"),
+    [
+        (0.0015, r"input_delay \(0.0015 s\) must be a multiple of control_period"),
+        (-0.001, "greater than or equal to 0"),
+        (1e-4, "multiple of control_period"),
+    ],
+)
+def test_delay_must_be_a_nonnegative_multiple_of_the_control_period(delay, match):
+    with pytest.raises(ConfigError, match=match) as info:
+        va.load_config(CONFIG, {"simulation.input_delay": delay})
+    assert str(CONFIG.resolve()) in str(info.value)
+    assert info.value.field == "simulation.input_delay"

@@ -1,0 +1,89 @@
+"""The registry of signal names and units (results/signals.py) and who reads it."""
+
+import numpy as np
+
+from voltage_asmc.model.plant import DoubleIntegrator, ElectricRobot
+from voltage_asmc.results.figures import PLANT_SIGNALS, controller_states
+from voltage_asmc.results.result import Result
+from voltage_asmc.results.signals import (
+    SIGNALS,
+    is_plant_signal,
+    joint_units,
+    reserved_names,
+    result_units,
+)
+
+
+def test_the_registry_names_every_plant_signal():
+    assert list(SIGNALS) == [
+        "q",
+        "q_dot",
+        "q_d",
+        "q_d_dot",
+        "q_d_ddot",
+        "U_cmd",
+        "U",
+        "d",
+        "q_meas",
+        "q_dot_meas",
+        "Ia",
+    ]
+    assert [n for n, s in SIGNALS.items() if s.measured] == ["q_meas", "q_dot_meas"]
+    assert [n for n, s in SIGNALS.items() if s.plant_extra] == list(ElectricRobot.extra)
+
+
+def test_the_plant_declares_the_registry_units_of_its_extra_states():
+    for name, unit in ElectricRobot.extra.items():
+        assert SIGNALS[name].unit == unit
+
+
+def test_joint_units_fill_the_joint_unit_in():
+    assert joint_units("{q}/s^2", ["rad", "m"]) == ["rad/s^2", "m/s^2"]
+    assert joint_units("V", ["rad", "m"]) == ["V", "V"]
+    assert joint_units("{q} s", ["rad"]) == ["rad s"]
+
+
+def test_reserved_names_are_the_registry_and_the_plants_extras():
+    assert reserved_names() == frozenset(SIGNALS)
+    assert reserved_names(["x_m"]) == frozenset(SIGNALS) | {"x_m"}
+    assert reserved_names(DoubleIntegrator(2).extra) == frozenset(SIGNALS)
+
+
+def test_result_units_of_a_run():
+    units = result_units(
+        ["q", "Ia", "P_hat", "odd"], ["rad", "m"], {"Ia": "A"}, {"P_hat": "V", "s": "{q}/s"}
+    )
+    assert list(units) == [
+        "q",
+        "q_dot",
+        "q_d",
+        "q_d_dot",
+        "q_d_ddot",
+        "U_cmd",
+        "U",
+        "d",
+        "q_meas",
+        "q_dot_meas",
+        "Ia",
+        "P_hat",
+        "odd",
+    ]
+    assert units["q_dot_meas"] == ["rad/s", "m/s"] and units["Ia"] == ["A", "A"]
+    assert units["P_hat"] == ["V", "V"] and units["odd"] == ["-", "-"]
+    # a plant without extra states: no Ia
+    assert "Ia" not in result_units(["q"], ["rad"], {}, {})
+
+
+def test_figures_take_the_plant_signals_from_the_registry():
+    assert PLANT_SIGNALS == frozenset(SIGNALS)
+    assert is_plant_signal("q_dot_meas") and not is_plant_signal("P_hat")
+    r = Result(
+        t=np.zeros(2),
+        signals={n: np.zeros((2, 1)) for n in ("q", "q_meas", "q_dot_meas", "Ia", "z")},
+        units={"q": ["rad"]},
+        joint_names=["j"],
+        joint_types=["revolute"],
+        controller="not-registered",
+        config={},
+    )
+    assert controller_states(r) == ["z"]
