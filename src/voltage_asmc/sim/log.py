@@ -27,6 +27,23 @@ class Log:
         next_sample: The next control sample to record (-1 once every row is full).
     """
 
+    __slots__ = (
+        "U",
+        "U_cmd",
+        "_kept",
+        "_row",
+        "controller",
+        "controller_states",
+        "measured",
+        "n",
+        "next_sample",
+        "plant",
+        "reserved",
+        "rows",
+        "state",
+        "t",
+    )
+
     def __init__(
         self,
         plant: Plant,
@@ -62,26 +79,28 @@ class Log:
         self.state[r] = x
         self.U_cmd[r] = U_cmd
         self.U[r] = U
-        if self.measured is not None:
-            self.measured[r, : self.n] = q_m
-            self.measured[r, self.n :] = v_m
-        self._record_controller(r, t)
-        self._row = r = r + 1
-        self.next_sample = self._kept[r] if r < self.rows else -1
-        return self.next_sample
-
-    def _record_controller(self, r: int, t: float) -> None:
+        measured = self.measured
+        if measured is not None:
+            measured[r, : self.n] = q_m
+            measured[r, self.n :] = v_m
         states = self.controller_states
         for name, val in self.controller.log_values().items():
             try:
                 states[name][r] = val
-            except KeyError:  # first time this state is seen: its rows are made now
-                if name in self.reserved:
-                    raise SimulationError(
-                        f"controller state '{name}' clashes with a plant signal", t
-                    ) from None
-                states[name] = np.empty((self.rows, *np.shape(val)))
-                states[name][r] = val
+            except KeyError:  # first time this state is seen
+                self._add_state(name, val, r, t)
+        self._row = r = r + 1
+        self.next_sample = self._kept[r] if r < self.rows else -1
+        return self.next_sample
+
+    def _add_state(self, name: str, val: np.ndarray, r: int, t: float) -> None:
+        """Make the rows of a controller state seen for the first time at row r."""
+        if name in self.reserved:
+            raise SimulationError(
+                f"controller state '{name}' clashes with a plant signal", t
+            ) from None  # raised while a KeyError is handled: not its consequence
+        self.controller_states[name] = np.empty((self.rows, *np.shape(val)))
+        self.controller_states[name][r] = val
 
     def signals(
         self, trajectory: Callable, disturbance: Disturbance

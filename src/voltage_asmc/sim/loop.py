@@ -206,7 +206,7 @@ def run_loop(
     x = stepper.x  # live view of the state, advanced in place
     U = np.zeros(n)  # the applied voltage [V], held over each period
     needs_acc, shape, bound = controller.needs_acceleration, (n,), guard.bound
-    next_event, next_logged = schedule.next_sample, log.next_sample
+    next_event, next_logged, record = schedule.next_sample, log.next_sample, log.record
     report = max(1, (N + 1) // 200)
     for k, ref in enumerate(reference_samples(trajectory, N, Ts)):
         t = k * Ts
@@ -222,7 +222,7 @@ def run_loop(
             )
         actuate(k, U_cmd, U)
         if k == next_logged:
-            next_logged = log.record(x, U_cmd, U, q_m, v_m, t)
+            next_logged = record(x, U_cmd, U, q_m, v_m, t)
         if k == N:
             break
         stepper.set_input(U)
