@@ -4,6 +4,7 @@ import numpy as np
 
 from voltage_asmc.model.plant import DoubleIntegrator, ElectricRobot
 from voltage_asmc.results.figures import PLANT_SIGNALS, controller_states
+from voltage_asmc.results.metrics import METRICS, metric_units
 from voltage_asmc.results.result import Result
 from voltage_asmc.results.signals import (
     SIGNALS,
@@ -87,3 +88,18 @@ def test_figures_take_the_plant_signals_from_the_registry():
         config={},
     )
     assert controller_states(r) == ["z"]
+
+
+def test_metric_units_follow_the_registry():
+    assert [u for u, _ in METRICS.values()] == [
+        "{q}",
+        "{q}",
+        "{q}",
+        "{q} s",
+        "V",
+        "V",
+        "-",
+        "V/s",
+    ]
+    assert metric_units("iae", ["rad", "m"]) == ["rad s", "m s"]
+    assert metric_units("chattering", ["rad"]) == ["V/s"]

@@ -8,17 +8,28 @@ from __future__ import annotations
 
 import numpy as np
 
-#: metric name -> unit template ({q} is the joint unit) and a one-line meaning
+from .signals import SIGNALS, joint_units
+
+_E = SIGNALS["q"].unit  # e = q_d - q has the unit of q
+_U = SIGNALS["U"].unit
+
+#: metric name -> unit template ({q} is the joint unit, as in the signal registry
+#: :mod:`voltage_asmc.results.signals`) and a one-line meaning
 METRICS: dict[str, tuple[str, str]] = {
-    "rms_error": ("{q}", "RMS of e over the whole run"),
-    "rms_error_steady": ("{q}", "RMS of e for t >= metrics.steady_after"),
-    "max_abs_error_steady": ("{q}", "max |e| for t >= metrics.steady_after"),
-    "iae": ("{q} s", "integral of |e| dt over the run"),
-    "rms_voltage": ("V", "RMS of the applied voltage"),
-    "max_abs_voltage": ("V", "max |U| applied"),
+    "rms_error": (_E, "RMS of e over the whole run"),
+    "rms_error_steady": (_E, "RMS of e for t >= metrics.steady_after"),
+    "max_abs_error_steady": (_E, "max |e| for t >= metrics.steady_after"),
+    "iae": (f"{_E} s", "integral of |e| dt over the run"),
+    "rms_voltage": (_U, "RMS of the applied voltage"),
+    "max_abs_voltage": (_U, "max |U| applied"),
     "saturation_fraction": ("-", "share of samples with |U_cmd| > U_max"),
-    "chattering": ("V/s", "total variation of the applied U per second"),
+    "chattering": (f"{_U}/s", "total variation of the applied U per second"),
 }
+
+
+def metric_units(name: str, q_units: list[str]) -> list[str]:
+    """The unit of metric ``name`` for each joint, e.g. ``iae`` -> ``["rad s", "m s"]``."""
+    return joint_units(METRICS[name][0], q_units)
 
 
 def compute_metrics(
