@@ -45,3 +45,21 @@ def test_initial_q_outside_joint_limits_is_a_config_error(scara_config):
         va.build(va.load_config(scara_config, ["initial.q=[0.04, 0.05, 5.0]"]))
     assert info.value.field == "initial.q"
     assert str(scara_config.resolve()) in str(info.value)
+
+
+def test_the_sim_package_exports_the_loop_api():
+    import voltage_asmc.sim as sim
+
+    assert set(sim.__all__) == {"LoopOptions", "Progress", "Setup", "build", "run_loop", "simulate"}
+    assert all(hasattr(sim, name) for name in sim.__all__)
+
+
+def test_the_old_simulator_module_name_still_imports():
+    import importlib
+    import sys
+
+    sys.modules.pop("voltage_asmc.simulator", None)
+    with pytest.warns(DeprecationWarning, match="voltage_asmc.simulator is deprecated"):
+        old = importlib.import_module("voltage_asmc.simulator")
+    for name in ("Setup", "build", "run_loop", "simulate"):
+        assert getattr(old, name) is getattr(importlib.import_module("voltage_asmc.sim"), name)
