@@ -15,18 +15,12 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from voltage_asmc.config import NoDisturbance
-from voltage_asmc.controllers import (
-    Controller,
-    ControllerContext,
-    Reference,
-    make_controller,
-    params_for,
-)
+from voltage_asmc.controllers import Controller, ControllerContext, Reference, make_controller
 from voltage_asmc.controllers.base import ControllerParams
+from voltage_asmc.controllers.gains import params_for
 from voltage_asmc.errors import SimulationError
 from voltage_asmc.model.plant import DoubleIntegrator
-from voltage_asmc.signals.disturbance import Disturbance, make_disturbance
+from voltage_asmc.signals.disturbance import Disturbance, NoDisturbance, make_disturbance
 from voltage_asmc.signals.trajectory import Cosine
 from voltage_asmc.sim import LoopOptions, run_loop
 from voltage_asmc.sim.loop import (

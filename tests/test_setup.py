@@ -50,7 +50,8 @@ def test_initial_q_outside_joint_limits_is_a_config_error(scara_config):
 def test_the_sim_package_exports_the_loop_api():
     import voltage_asmc.sim as sim
 
-    assert set(sim.__all__) == {"LoopOptions", "Progress", "Setup", "build", "run_loop", "simulate"}
+    loop_api = {"LoopOptions", "Progress", "Setup", "build", "run_loop", "simulate"}
+    assert loop_api <= set(sim.__all__)
     assert all(hasattr(sim, name) for name in sim.__all__)
 
 

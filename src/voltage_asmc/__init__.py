@@ -19,11 +19,11 @@ import importlib
 from typing import Any
 
 from . import _legacy
-from .config import Config, load_config
+from .config import Config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
 from .model.robot import Robot
 from .results.result import Result, load_result
-from .sim import build, simulate
+from .sim import build, load_config, simulate
 
 __version__ = "0.1.0"
 

@@ -1,5 +1,7 @@
-"""The closed loop: build a setup from a config, run the sampled loop, ``simulate``.
+"""The closed loop: the complete config check, build a setup from a config, run the
+sampled loop, ``simulate``.
 
+* :mod:`.load`: the complete config check (schema, signal kinds, gains) and loading;
 * :mod:`.setup`: :class:`Setup` and :func:`build` (config -> plant, controller, ...);
 * :mod:`.options`: :class:`LoopOptions` (the ``simulation:`` section as one object);
 * :mod:`.loop`: :func:`run_loop`, the sampled loop, and its parts;
@@ -9,6 +11,7 @@
 
 from __future__ import annotations
 
+from .load import check_config, config_from_dict, load_config, resolved_dict
 from .loop import Progress, run_loop
 from .options import LoopOptions
 from .run import simulate
@@ -19,6 +22,10 @@ __all__ = [
     "Progress",
     "Setup",
     "build",
+    "check_config",
+    "config_from_dict",
+    "load_config",
+    "resolved_dict",
     "run_loop",
     "simulate",
 ]

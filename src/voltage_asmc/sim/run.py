@@ -18,6 +18,7 @@ from ..errors import SimulationError
 from ..results.metrics import compute_metrics
 from ..results.result import Result
 from ..results.signals import result_units
+from .load import resolved_dict
 from .loop import Progress, run_loop
 from .options import LoopOptions
 from .setup import Setup, build
@@ -93,6 +94,6 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
         joint_names=setup.robot.names,
         joint_types=[j.type for j in setup.robot.joints],
         controller=setup.controller.name,
-        config=cfg.to_dict(),
+        config=resolved_dict(cfg),
         metrics=run_metrics(setup, t, signals, steps, wall),
     )

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..config import Config, per_joint
-from ..controllers import Controller, ControllerContext, make_controller
+from ..controllers import Controller, ControllerContext
+from ..controllers.gains import build_controller
 from ..errors import ConfigError
 from ..model.motor import Motors
 from ..model.perturbation import PlantEvent, payload_event, plant_robot
@@ -60,7 +61,7 @@ def build(config: Config, robot: Robot | None = None) -> Setup:
         ctx = ControllerContext(
             n, config.simulation.control_period, motors.U_max, tuple(robot.names)
         )
-        controller = make_controller(config.controller.type, config.controller_params(), ctx, src)
+        controller = build_controller(config, ctx)
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
     _check_limits(robot, traj, q0, src)
