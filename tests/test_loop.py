@@ -27,7 +27,6 @@ from voltage_asmc.sim.loop import (
     DelayLine,
     DivergenceGuard,
     EventSchedule,
-    input_path,
     reference_samples,
 )
 
@@ -178,15 +177,10 @@ def test_delay_line_is_a_fifo_of_D_commands():
     assert seen == [0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
 
 
-def test_input_path_saturates_then_delays():
-    U = np.empty(2)
-    input_path(np.array([1.0, 2.0]), 0, 2)(0, np.array([5.0, -5.0]), U)
-    np.testing.assert_array_equal(U, [1.0, -2.0])
-    delayed = input_path(np.array([1.0, 2.0]), 1, 2)
-    delayed(0, np.array([5.0, -5.0]), U)
-    np.testing.assert_array_equal(U, [0.0, 0.0])
-    delayed(1, np.array([0.0, 0.0]), U)
-    np.testing.assert_array_equal(U, [1.0, -2.0])
+def test_without_delay_the_applied_voltage_is_the_clipped_command():
+    _, sig, _ = run_open_loop(0, U_max=1.0)
+    np.testing.assert_array_equal(sig["U"], np.clip(sig["U_cmd"], -1.0, 1.0))
+    assert (np.abs(sig["U_cmd"]) > 1.0).any() and (np.abs(sig["U_cmd"]) < 1.0).any()
 
 
 class Event:

@@ -37,10 +37,6 @@ from .log import Log
 from .options import LoopOptions
 
 Progress = Callable[[int, int], None]
-#: (k, U_cmd, U): write the voltage applied on [t_k, t_{k+1}) [V] into U
-InputPath = Callable[[int, np.ndarray, np.ndarray], None]
-#: x -> (q, q_dot) as the controller reads them [rad|m, rad/s|m/s]
-Measurement = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 #: reference samples evaluated per vectorised call of the trajectory
 REFERENCE_BLOCK = 1024
@@ -71,43 +67,6 @@ class DelayLine:
         slot = self._slots[k % self.delay_samples]
         out[:] = slot
         slot[:] = command
-
-
-def input_path(U_max: np.ndarray, delay_samples: int, n: int) -> InputPath:
-    """From the controller's command to the applied voltage: |U| <= U_max [V], then the
-    :class:`DelayLine` if ``delay_samples`` > 0. Chosen once, so that a run without a
-    delay pays nothing for it."""
-    hi = np.asarray(U_max, dtype=float)
-    lo = -hi
-
-    def saturate(k: int, U_cmd: np.ndarray, U: np.ndarray) -> None:
-        np.minimum(U_cmd, hi, out=U)  # np.clip, without its overhead
-        np.maximum(U, lo, out=U)
-
-    if delay_samples == 0:
-        return saturate
-    line = DelayLine(delay_samples, n)
-    clipped = np.zeros(n)
-
-    def saturate_and_delay(k: int, U_cmd: np.ndarray, U: np.ndarray) -> None:
-        np.minimum(U_cmd, hi, out=clipped)
-        np.maximum(clipped, lo, out=clipped)
-        line.shift(k, clipped, U)
-
-    return saturate_and_delay
-
-
-def measurement(sensors: Sensors | None, n: int) -> Measurement:
-    """What the controller reads from the state x: its own copies of the plant's q,
-    q_dot, or the sensor model's output."""
-    if sensors is not None:
-        return lambda x: sensors.measure(x[:n], x[n : 2 * n])
-
-    def exact(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        qv = x[: 2 * n].copy()  # a copy: the controller may keep what it is given
-        return qv[:n], qv[n:]
-
-    return exact
 
 
 class EventSchedule:
@@ -169,6 +128,12 @@ class DivergenceGuard:
         )
 
 
+def _shape_error(controller: Controller, U_cmd: np.ndarray, n: int, t: float) -> SimulationError:
+    return SimulationError(
+        f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)", t
+    )
+
+
 def run_loop(
     plant: Plant,
     controller: Controller,
@@ -199,12 +164,14 @@ def run_loop(
         sensors.reset()
     log = Log(plant, controller, options.logged_samples(), Ts, measured=sensors is not None)
     schedule = EventSchedule(events, Ts)
-    actuate = input_path(U_max, options.delay_samples, n)
-    measure = measurement(sensors, n)
+    delay = DelayLine(options.delay_samples, n) if options.delay_samples > 0 else None
     guard = DivergenceGuard(options.max_speed, options.names(n), n)
     stepper = plant.rk4_stepper(np.asarray(x0, dtype=float), Ts / sub, disturbance)
     x = stepper.x  # live view of the state, advanced in place
     U = np.zeros(n)  # the applied voltage [V], held over each period
+    clipped = U if delay is None else np.zeros(n)  # the command of t_k within +-U_max
+    U_hi = np.asarray(U_max, dtype=float)
+    U_lo = -U_hi
     needs_acc, shape, bound = controller.needs_acceleration, (n,), guard.bound
     next_event, next_logged, record = schedule.next_sample, log.next_sample, log.record
     report = max(1, (N + 1) // 200)
@@ -212,15 +179,19 @@ def run_loop(
         t = k * Ts
         if k == next_event:  # a plant change takes effect from this sample on
             next_event = schedule.apply_due(k)
-        q_m, v_m = measure(x)
+        if sensors is None:
+            qv = x[: 2 * n].copy()  # the controller gets its own copies of the measurements
+            q_m, v_m = qv[:n], qv[n:]
+        else:
+            q_m, v_m = sensors.measure(x[:n], x[n : 2 * n])
         acc = plant.acceleration(t, x.copy(), U, disturbance(t)) if needs_acc else None
         U_cmd = np.asarray(controller.compute(t, q_m, v_m, ref, acc), dtype=float)
         if U_cmd.shape != shape:
-            raise SimulationError(
-                f"controller '{controller.name}' returned shape {U_cmd.shape}, expected ({n},)",
-                t,
-            )
-        actuate(k, U_cmd, U)
+            raise _shape_error(controller, U_cmd, n, t)
+        np.minimum(U_cmd, U_hi, out=clipped)  # |U| <= U_max (np.clip, without its overhead)
+        np.maximum(clipped, U_lo, out=clipped)
+        if delay is not None:
+            delay.shift(k, clipped, U)  # U: the command of t_{k-D}
         if k == next_logged:
             next_logged = record(x, U_cmd, U, q_m, v_m, t)
         if k == N:
