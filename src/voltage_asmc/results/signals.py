@@ -84,9 +84,7 @@ def result_units(
         (the measured ones too), the plant's extra states and every other name.
     """
     units = {
-        name: joint_units(sig.unit, q_units)
-        for name, sig in SIGNALS.items()
-        if not sig.plant_extra
+        name: joint_units(sig.unit, q_units) for name, sig in SIGNALS.items() if not sig.plant_extra
     }
     for name, unit in plant_extra.items():
         units[name] = [unit] * len(q_units)
