@@ -33,7 +33,7 @@ def compare(
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
     from ..results.figures import check_format
-    from ..sim.load import load_config
+    from ..sim import load_config
     from ..studies.compare import (
         default_out_dir,
         parse_controllers,

@@ -33,8 +33,7 @@ def validate(
     """Check a config and print the robot and the resolved parameters."""
     import yaml
 
-    from ..sim import build
-    from ..sim.load import load_config, resolved_dict
+    from ..sim import build, load_config, resolved_dict
     from .tables import motors_table
 
     cfg = load_config(config, overrides)

@@ -30,9 +30,8 @@ def simulate(
     metrics.json, figures/ and animation.html."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
-    from ..sim import build
+    from ..sim import build, load_config
     from ..sim import simulate as run
-    from ..sim.load import load_config
     from .progress import DelayedProgress
     from .tables import metrics_table
 
@@ -42,7 +41,6 @@ def simulate(
     target = out_dir if out_dir is not None else output_dir(cfg)
     with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
         result = run(setup, progress=bar)
-    result.metrics["joint_units"] = result.units["q"]
     folder = write_run_folder(
         result,
         target,

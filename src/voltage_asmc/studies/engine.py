@@ -36,8 +36,7 @@ from ..config import Config, apply_overrides
 from ..controllers.gains import controller_type, switch_controller
 from ..errors import ConfigError, SimulationError, VoltageAsmcError
 from ..results.metrics import METRICS
-from ..sim import build, simulate
-from ..sim.load import config_from_dict
+from ..sim import build, config_from_dict, simulate
 
 if TYPE_CHECKING:
     from ..model.robot import Robot
@@ -190,7 +189,6 @@ def run_one(task: Task, progress: Callable[[int, int], None] | None = None) -> R
     try:
         cfg = task.config()
         result = simulate(build(cfg, robot=cached_robot(cfg)), progress=progress)
-        result.metrics["joint_units"] = result.units["q"]
         for name in METRICS:
             for joint, value in zip(result.joint_names, result.metrics[name], strict=True):
                 metrics[metric_column(name, joint)] = value

@@ -39,7 +39,6 @@ boundary. The parent writes one CSV row per finished run
 from __future__ import annotations
 
 import difflib
-import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -51,7 +50,7 @@ from ..errors import ConfigError, VoltageAsmcError
 from ..model.robot import Robot
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
-from ..sim.load import config_from_dict
+from ..sim import config_from_dict
 from .engine import Task, cached_robot, cluster, run_data, run_tasks
 from .sweep_spec import Distribution, Run, Sweep, draw_samples, load_sweep
 
@@ -214,4 +213,3 @@ def _claim(out: Path, sw: Sweep, resume: bool) -> None:
             )
         return
     atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
-    os.chmod(marker, 0o644)  # mkstemp made it private

@@ -68,7 +68,7 @@ from ..config import Config, TuneRange, per_joint, read_config_data
 from ..controllers.gains import controller_params
 from ..errors import ConfigError, VoltageAsmcError
 from ..results.folder import output_dir
-from ..sim.load import config_from_dict
+from ..sim import config_from_dict
 from . import tune_study
 from .engine import RunRecord, Task, cached_robot, cluster, one_line, run_one, run_tasks
 from .tune_cost import TrialCost, given_reference, measured_reference, raw_terms, trial_cost

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..config import Config, TuneRange
 from ..errors import ConfigError
-from ..sim.load import resolved_dict
+from ..sim import resolved_dict
 from .tune_cost import TERMS, TrialCost
 
 
