@@ -37,6 +37,7 @@ from cycler import cycler
 from matplotlib.figure import Figure
 
 from .result import Result
+from .signals import SIGNALS
 
 FORMATS = ("png", "svg", "pdf")
 
@@ -71,8 +72,8 @@ STYLE = {
     "axes.formatter.limits": (-3, 4),
 }
 
-#: Signals of the plant and the reference (everything else a controller logged).
-PLANT_SIGNALS = {"q", "q_dot", "q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d", "Ia"}
+#: Signals of the plant, the reference and the voltages (everything else a controller logged).
+PLANT_SIGNALS = frozenset(SIGNALS)
 
 #: Decimate long series to at most this many points per line, keeping the
 #: min and max of each bucket (chattering stays visible, SVG/PDF stay small).
@@ -328,6 +329,8 @@ def controller_states(result: Result) -> list[str]:
 
 def result_figures(result: Result) -> dict[str, Figure]:
     """Every figure of one run, name -> Figure (see the module docstring)."""
+    from ..controllers.asmc import ASMC  # its Legendre estimator has figures of its own
+
     figs = {
         "reference": reference_figure(result),
         "disturbance": disturbance_figure(result),
@@ -335,7 +338,7 @@ def result_figures(result: Result) -> dict[str, Figure]:
         "voltages": voltage_figure(result),
     }
     states = controller_states(result)
-    if result.controller == "asmc" and "P_hat" in states:
+    if result.controller == ASMC.name and "P_hat" in states:
         figs["legendre"] = legendre_figure(result)
         est = [k for k in ("eps_hat", "rho_hat") if k in states]
         if est:
