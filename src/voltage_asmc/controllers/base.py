@@ -17,11 +17,22 @@ Internal states that should be logged are declared in :attr:`Controller.logged`
 (name -> unit, where ``{q}`` stands for the joint's unit, rad or m) and
 returned by :meth:`Controller.log_values` as arrays whose leading shape is
 free and whose last axis is the joint.
+
+Batches: a controller class may also run B closed loops at once. Its law is then
+written once on arrays whose last axis is the joint and whose other leading axes are
+free: one run works on arrays (n,), a batch on (B, n). :meth:`Controller.batch_key`
+says which controllers can share a batch (same class and structure: basis, terms,
+switching kind...), :meth:`Controller.stack` makes one controller of B of them, whose
+``compute`` takes and returns (B, n) arrays and whose logged states carry the batch
+axis just before the joint axis. The law's operations are elementwise, in one order,
+so that row b of a batch equals run b alone. A class without a batch form (the
+default) is run once per run by the batch engine.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -29,7 +40,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..config.fields import broadcast
-from .switching import Switching, make_switch
+from .switching import Switching, make_switch, stack_switch
 
 
 class GainError(ValueError):
@@ -137,3 +148,26 @@ class Controller(ABC):
     def log_values(self) -> dict[str, np.ndarray]:
         """Internal states at the last :meth:`compute` instant (before its update)."""
         return {}
+
+    def batch_key(self) -> Hashable | None:
+        """Controllers with equal keys can be :meth:`stack`-ed into one batch; ``None``
+        (the default): this controller has no batch form."""
+        return None
+
+    @classmethod
+    def stack(cls, controllers: Sequence[Controller]) -> Controller:
+        """One controller that runs ``controllers`` (B of one :meth:`batch_key`) as a
+        batch: ``compute`` on (B, n) arrays, row b being ``controllers[b]``'s run."""
+        raise NotImplementedError(f"controller '{cls.name}' has no batch form")
+
+    @staticmethod
+    def stacked(controllers: Sequence[Controller], name: str) -> np.ndarray:
+        """The attribute ``name`` (an array (n,)) of every controller, stacked (B, n)."""
+        return np.stack([getattr(c, name) for c in controllers])
+
+    @staticmethod
+    def stacked_switch(controllers: Sequence[Controller]):
+        """The switch of a batch of controllers of one switching kind (each run its
+        own boundary-layer width phi)."""
+        kind = getattr(controllers[0].params, "switching", "sign")
+        return stack_switch(kind, [getattr(c.params, "phi", 0.0) for c in controllers])

@@ -34,7 +34,9 @@ lets U_DSMC run free even when the motor saturates at U_max (erratum 5);
 
 from __future__ import annotations
 
+import copy
 import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -76,28 +78,48 @@ class DSMC(Controller):
 
     def __init__(self, params: DSMCParams, ctx):
         super().__init__(params, ctx)
-        self.rho1 = self.gain("rho1")
-        self.rho2 = self.gain("rho2")
-        self.b1 = self.gain("b1")
-        self.b2 = self.gain("b2")
-        self.L = self.gain("L")
+        # Per instance: only the measured variant asks the simulator for q_ddot.
+        self.needs_acceleration = params.acceleration == "measured"
+        self.tau = params.filter_time_constant
+        self.anti_windup = params.anti_windup
+        gains = {name: self.gain(name) for name in ("rho1", "rho2", "b1", "b2", "L")}
+        beta = -math.expm1(-self.Ts / self.tau)  # 1 - exp(-Ts / tau)
+        self._init_law(gains, beta, np.asarray(ctx.U_max, dtype=float))
+
+    def batch_key(self) -> tuple:
+        p = self.params
+        return (type(self), p.acceleration, p.anti_windup, p.switching)
+
+    @classmethod
+    def stack(cls, controllers: Sequence[DSMC]) -> DSMC:
+        """B controllers of one acceleration source, anti-windup setting and switching
+        kind as one (gains, filter time constant, phi and U_max per run)."""
+        batch = copy.copy(controllers[0])
+        gains = {name: cls.stacked(controllers, name) for name in ("rho1", "rho2", "b1", "b2", "L")}
+        beta = np.array([c._beta for c in controllers])[:, None]
+        batch.switch = cls.stacked_switch(controllers)
+        batch._init_law(gains, beta, cls.stacked(controllers, "_U_max"))
+        return batch
+
+    def _init_law(self, gains: dict[str, np.ndarray], beta, U_max: np.ndarray) -> None:
+        """Gains (one array (n,) each, or (B, n) for a batch), the filter's 1 - exp(-Ts /
+        tau) (a number, or (B, 1)), U_max [V] and the law's states of the gains' shape."""
+        self.rho1, self.rho2 = gains["rho1"], gains["rho2"]
+        self.b1, self.b2, self.L = gains["b1"], gains["b2"], gains["L"]
         # eq. (34)
         self.delta1 = self.rho1 + self.b1
         self.delta2 = self.rho2 + self.b2 + self.rho1 * self.b1
         self.delta3 = self.rho1 * self.b2 + self.rho2 * self.b1
         self.delta4 = self.rho2 * self.b2
-        # Per instance: only the measured variant asks the simulator for q_ddot.
-        self.needs_acceleration = params.acceleration == "measured"
-        self.tau = params.filter_time_constant
-        self._beta = -math.expm1(-self.Ts / self.tau)  # 1 - exp(-Ts / tau)
-        self.anti_windup = params.anti_windup
-        n = self.n
-        self.U = np.zeros(n)  # U_DSMC
-        self.int_e = np.zeros(n)
-        self.int_sigma1 = np.zeros(n)
+        self._beta = beta
+        self._U_max = U_max
+        lead = self.rho1.shape
+        self.U = np.zeros(lead)  # U_DSMC
+        self.int_e = np.zeros(lead)
+        self.int_sigma1 = np.zeros(lead)
         self._e_dot_prev: np.ndarray | None = None  # filter states
-        self._e_ddot_est = np.zeros(n)
-        self._log = {name: np.zeros(n) for name in self.logged}
+        self._e_ddot_est = np.zeros(lead)
+        self._log = {name: np.zeros(lead) for name in self.logged}
 
     def reset(self) -> None:
         self.U[:] = 0.0
@@ -149,7 +171,7 @@ class DSMC(Controller):
         Ts = self.Ts
         self.U += Ts * U_dot
         if self.anti_windup:
-            np.clip(self.U, -self.ctx.U_max, self.ctx.U_max, out=self.U)
+            np.clip(self.U, -self._U_max, self._U_max, out=self.U)
         self.int_e += Ts * e
         self.int_sigma1 += Ts * sigma1
         return U

@@ -13,6 +13,9 @@ the paper's Fig. 8. The law has no internal state.
 
 from __future__ import annotations
 
+import copy
+from collections.abc import Sequence
+
 import numpy as np
 from pydantic import Field
 
@@ -41,6 +44,19 @@ class SMC(Controller):
         self.lam = self.gain("lambda_")
         self.gamma = self.gain("gamma")
         self._log = {"s": np.zeros(self.n)}
+
+    def batch_key(self) -> tuple:
+        return (type(self), self.params.switching)
+
+    @classmethod
+    def stack(cls, controllers: Sequence[SMC]) -> SMC:
+        """B controllers of one switching kind as one (gains and phi per run)."""
+        batch = copy.copy(controllers[0])
+        batch.lam = cls.stacked(controllers, "lam")
+        batch.gamma = cls.stacked(controllers, "gamma")
+        batch.switch = cls.stacked_switch(controllers)
+        batch._log = {"s": np.zeros(batch.lam.shape)}
+        return batch
 
     def reset(self) -> None:
         """Nothing to reset: eq. (32) is static."""

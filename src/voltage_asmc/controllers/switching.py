@@ -17,12 +17,17 @@ import numpy as np
 Switching = Literal["sign", "sat", "tanh"]
 
 
-def make_switch(kind: Switching = "sign", phi: float = 0.0) -> Callable[..., np.ndarray]:
+def make_switch(
+    kind: Switching = "sign", phi: float | np.ndarray = 0.0
+) -> Callable[..., np.ndarray]:
     """The function ``switch(s, out=None)`` of the given kind and boundary-layer width
-    phi (> 0 for sat and tanh); ``out`` avoids an allocation in the control loop."""
+    phi (> 0 for sat and tanh); ``out`` avoids an allocation in the control loop.
+
+    ``phi`` may be an array that broadcasts against s, e.g. one width per run of a
+    batch, shape (B, 1), for s of shape (B, n)."""
     if kind == "sign":
         return np.sign
-    if not phi > 0:
+    if not np.all(np.asarray(phi) > 0):
         raise ValueError(f"switching '{kind}' needs a boundary-layer width phi > 0, got {phi}")
     inv = 1.0 / phi
 
@@ -38,3 +43,11 @@ def make_switch(kind: Switching = "sign", phi: float = 0.0) -> Callable[..., np.
     if kind == "tanh":
         return tanh
     raise ValueError(f"unknown switching '{kind}'; allowed: sign, sat, tanh")
+
+
+def stack_switch(kind: Switching, phis: list[float]) -> Callable[..., np.ndarray]:
+    """The switch of a batch of B runs of one ``kind``, with run b's width ``phis[b]``
+    (applied to s of shape (B, n))."""
+    if kind == "sign":
+        return np.sign
+    return make_switch(kind, np.array(phis, dtype=float)[:, None])
