@@ -30,6 +30,7 @@ import pinocchio as pin
 from .plant import ElectricRobot
 
 _WORLD = pin.Convention.WORLD
+_aba = pin.aba
 #: block indices of X and K
 Q, V, IA, ONE, TAU = 0, 1, 2, 3, 4
 
@@ -83,7 +84,7 @@ class BatchElectricRobot:
         self._K = np.zeros((4, 5, B, n))  # k1..k4
         self._acc_K = np.zeros((5, B, n))  # the derivative at X (acceleration signal)
         self._T = np.empty((3, 3, B, n))
-        self._tmp = np.empty((5, B, n))
+        self._tmp = np.empty((3, B, n))
         self._T4 = np.empty((4, 3, B, n))
         self._sum = np.empty((3, B, n))
         self._W = np.empty((4, 1, 1, 1))
@@ -125,10 +126,15 @@ class BatchElectricRobot:
             pool = pin.ModelPool(model, 1) if stop - start > 1 else None
             self.groups.append((start, stop, pool))
             start = stop
-        self._calls = {}
-        for key, Z in (("x", self.X), ("s", self._S)):
-            for j, K in enumerate([*self._K, self._acc_K]):
-                self._calls[key, j] = (Z[V : ONE + 1][None], K[0::2], *self._aba_args(Z, K))
+        # the arguments of each stage: from X into k1, from the stage state into k2..k4
+        zs = [self.X, self._S, self._S, self._S]
+        self._stages = [self._stage_args(Z, K) for Z, K in zip(zs, self._K, strict=True)]
+        self._at_x = self._stage_args(self.X, self._acc_K)
+
+    def _stage_args(self, Z: np.ndarray, K: np.ndarray) -> tuple:
+        """(input blocks [q_dot, Ia, 1] of Z, output blocks [q_dot, Ia_dot, tau] of K,
+        ABA calls) of a stage derivative from state Z into K."""
+        return (Z[V : ONE + 1][None], K[0::2], *self._aba_args(Z, K))
 
     def _aba_args(self, Z: np.ndarray, K: np.ndarray) -> tuple[list, list]:
         """The ABA calls of a stage from state Z into derivative K: (pooled groups as
@@ -157,27 +163,16 @@ class BatchElectricRobot:
 
     # ---------------------------------------------------------------- dynamics
 
-    def _derivative(self, key: str, j: int) -> None:
-        Z, P, pooled, single = self._calls[key, j]
-        T = self._T
-        np.multiply(self.C, Z, out=T)
-        np.add.reduce(T, axis=1, out=P)  # (C0 z0 + C1 z1) + C2 z2, in that order
-        for pool, q, v, tau, a in pooled:
-            pin.abaInParallel(1, pool, q, v, tau, a)
-        aba = pin.aba
-        for model, data, q, v, tau, a in single:
-            a[:] = aba(model, data, q, v, tau, _WORLD)
-
     def acceleration(self) -> np.ndarray:
         """q_ddot (B, n) at the current state (a new array); it does not depend on the
         input, as tau = k_t Ia - b q_dot."""
-        self._derivative("x", 4)
+        self._stage(*self._at_x)
         return self._acc_K[V].copy()
 
     def advance(self, t0: float, steps: int, disturbances) -> None:
         """``steps`` RK4 steps of h from t0 [s] with the held input; ``disturbances``
         keeps D = d(t) at every stage time (``update(t, D) -> changed``)."""
-        X, S, tmp, K = self.X, self._S, self._tmp, self._K
+        X, S, K = self.X, self._S, self._K
         h0 = self.h
         nudge = 1e-9 * h0  # as the serial stepper: stage times off step boundaries
         h = h0 - 2.0 * nudge
@@ -185,28 +180,33 @@ class BatchElectricRobot:
         w = h / 6.0
         W = self._W
         W[:, 0, 0, 0] = (w, 2.0 * w, 2.0 * w, w)
-        deriv = self._derivative
-        x3, k3, T4, total = X[:3], K[:, :3], self._T4, self._sum
-        D, update = self.D, disturbances.update
+        x3, s3, k3, T4, total = X[:3], S[:3], K[:, :3], self._T4, self._sum
+        tmp = self._tmp[:3]
+        D, update, refresh = self.D, disturbances.update, self.refresh_input
+        first, *later = self._stages
+        mul, add = np.multiply, np.add
         for j in range(steps):
             t = t0 + j * h0 + nudge
             if update(t, D):
-                self.refresh_input()
-            deriv("x", 0)
-            np.multiply(K[0], half, out=tmp)
-            np.add(X, tmp, out=S)
-            if update(t + half, D):
-                self.refresh_input()
-            deriv("s", 1)
-            np.multiply(K[1], half, out=tmp)
-            np.add(X, tmp, out=S)
-            deriv("s", 2)
-            np.multiply(K[2], h, out=tmp)
-            np.add(X, tmp, out=S)
-            if update(t + h, D):
-                self.refresh_input()
-            deriv("s", 3)
+                refresh()
+            self._stage(*first)
+            for i, stage in enumerate(later):  # stage states x + c k, c = h/2, h/2, h
+                if i != 1 and update(t + (half if i == 0 else h), D):
+                    refresh()
+                mul(k3[i], half if i < 2 else h, out=tmp)
+                add(x3, tmp, out=s3)
+                self._stage(*stage)
             # x + (((w k1 + 2w k2) + 2w k3) + w k4), w = h / 6
-            np.multiply(k3, W, out=T4)
+            mul(k3, W, out=T4)
             np.add.reduce(T4, axis=0, out=total)
-            np.add(x3, total, out=x3)
+            add(x3, total, out=x3)
+
+    def _stage(self, Z, P, pooled, single) -> None:
+        """One stage derivative: the linear blocks, then ABA (see the module)."""
+        T = self._T
+        np.multiply(self.C, Z, out=T)
+        np.add.reduce(T, axis=1, out=P)  # (C0 z0 + C1 z1) + C2 z2, in that order
+        for pool, q, v, tau, a in pooled:
+            pin.abaInParallel(1, pool, q, v, tau, a)
+        for model, data, q, v, tau, a in single:
+            a[:] = _aba(model, data, q, v, tau, _WORLD)

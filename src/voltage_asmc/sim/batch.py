@@ -123,7 +123,9 @@ class _BatchLoop:
         self.U_hi = np.stack([np.asarray(s.motors.U_max, dtype=float) for s in setups])
         self.U_lo = -self.U_hi
         self.alive = np.ones(self.B, dtype=bool)
+        self.dead = False  # some run was stopped
         self.errors: list[Exception | None] = [None] * self.B
+        self._flat = self.plant.state.reshape(-1)  # a view: the state is contiguous
 
     def _next_event(self) -> int:
         due = [s.next_sample for s in self.schedules if s.next_sample >= 0]
@@ -143,6 +145,7 @@ class _BatchLoop:
             if self.alive[b]:
                 self.alive[b] = False
                 self.errors[b] = error
+        self.dead = True
         self._frozen = np.flatnonzero(~self.alive)
         rest = np.zeros((len(self._frozen), 3 * self.n))
         rest[:, : self.n] = self.x0[self._frozen, : self.n]
@@ -151,7 +154,7 @@ class _BatchLoop:
 
     def _screen(self, t: float) -> None:
         """The divergence guard of every run still alive (one dot product for all)."""
-        flat = self.plant.state.reshape(-1)
+        flat = self._flat
         if flat.dot(flat) <= self.bound:
             return
         X3 = self.plant.state
@@ -165,7 +168,7 @@ class _BatchLoop:
         B, n, Ts, N = self.B, self.n, self.Ts, self.N
         plant, control, log = self.plant, self.control, self.log
         trajectories = [s.trajectory for s in self.setups]
-        U_cmd, U = np.zeros((B, n)), np.zeros((B, n))
+        U_cmd, U = np.zeros((B, n)), plant.U  # U: the applied voltage, held by the plant
         Q, V, X3 = plant.q, plant.q_dot, plant.state
         next_event, next_logged = self._next_event(), log.next_sample
         report = max(1, (N + 1) // 200)
@@ -185,11 +188,11 @@ class _BatchLoop:
                     next_logged = log.next_sample
                 if k == N:
                     break
-                if not self.alive.all():
-                    U[~self.alive] = 0.0
-                plant.set_input(U)
+                if self.dead:
+                    U[self._frozen] = 0.0
+                plant.refresh_input()
                 plant.advance(t, self.sub, self.dist)
-                if not self.alive.all():
+                if self.dead:
                     X3[:, self._frozen] = self._rest
                 self._screen(t + Ts)
                 if progress is not None and k % report == 0:

@@ -84,8 +84,15 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
     except SimulationError as exc:
         if cfg.source is None:
             raise
-        raise SimulationError(f"{cfg.source}: {exc}", exc.time, exc.joint) from None
+        raise located(exc, cfg) from None
     wall = time.perf_counter() - start
+    return make_result(setup, t, signals, steps, wall)
+
+
+def make_result(
+    setup: Setup, t: np.ndarray, signals: dict[str, np.ndarray], steps: int, wall: float
+) -> Result:
+    """The :class:`Result` of a run of ``setup`` (its log, RK4 steps, wall time [s])."""
     q_units = [j.unit for j in setup.robot.joints]
     return Result(
         t=t,
@@ -94,6 +101,13 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
         joint_names=setup.robot.names,
         joint_types=[j.type for j in setup.robot.joints],
         controller=setup.controller.name,
-        config=resolved_dict(cfg),
+        config=resolved_dict(setup.config),
         metrics=run_metrics(setup, t, signals, steps, wall),
     )
+
+
+def located(error: SimulationError, config: Config) -> SimulationError:
+    """``error`` with the config's file in front of its message (if it has one)."""
+    if config.source is None:
+        return error
+    return SimulationError(f"{config.source}: {error}", error.time, error.joint)

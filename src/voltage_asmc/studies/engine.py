@@ -183,25 +183,39 @@ def run_one(task: Task, progress: Callable[[int, int], None] | None = None) -> R
     ``progress(done, total)`` is handed to the simulation (samples of the run).
     """
     start = time.perf_counter()
-    metrics: dict[str, float] = {}
-    result = exception = None
-    status, error = "ok", ""
     try:
         cfg = task.config()
         result = simulate(build(cfg, robot=cached_robot(cfg)), progress=progress)
+        return finished(task, result.metrics, result, time.perf_counter() - start)
+    except Exception as exc:  # a diverging run, a bad value: recorded, the study goes on
+        return failed(task, exc, time.perf_counter() - start)
+
+
+def finished(task: Task, metrics: dict, result: Result | None, wall: float) -> RunRecord:
+    """The record of a run that ended: its metric columns (from ``metrics.json``'s
+    content ``metrics``); its result folder saved if the task asks (a failure to save
+    fails the run). ``wall``: the run's wall time so far [s]."""
+    start = time.perf_counter()
+    columns: dict[str, float] = {}
+    try:
         for name in METRICS:
-            for joint, value in zip(result.joint_names, result.metrics[name], strict=True):
-                metrics[metric_column(name, joint)] = value
+            for joint, value in zip(metrics["joint_names"], metrics[name], strict=True):
+                columns[metric_column(name, joint)] = value
         if task.keep_dir is not None:
             result.save(Path(task.keep_dir))
-    except VoltageAsmcError as exc:  # a diverging run, a bad value: recorded, the study goes on
-        status, error, exception = "failed", str(exc), exc
-    except Exception as exc:  # anything else in one run must not stop the others either
-        status, error = "failed", f"{type(exc).__name__}: {exc}"
-    keep = result if status == "ok" and task.returns == "result" else None
-    return RunRecord(
-        task.run_id, status, error, metrics, time.perf_counter() - start, keep, exception
-    )
+    except Exception as exc:
+        return failed(task, exc, wall + time.perf_counter() - start)
+    keep = result if task.returns == "result" else None
+    wall += time.perf_counter() - start
+    return RunRecord(task.run_id, "ok", "", columns, wall, keep, None)
+
+
+def failed(task: Task, exc: Exception, wall: float) -> RunRecord:
+    """The record of a run that failed with ``exc`` after ``wall`` seconds: the
+    package's errors say why in their own words, anything else with its type."""
+    if isinstance(exc, VoltageAsmcError):
+        return RunRecord(task.run_id, "failed", str(exc), {}, wall, None, exc)
+    return RunRecord(task.run_id, "failed", f"{type(exc).__name__}: {exc}", {}, wall)
 
 
 # ----------------------------------------------------------------- local processes
@@ -233,6 +247,13 @@ def _pool_run(task: Task, parent_pid: int) -> RunRecord:
     return run_one(task)
 
 
+def _pool_batch(tasks: list[Task], parent_pid: int) -> list[RunRecord]:
+    from .batch_runs import run_batch_tasks
+
+    _exit_with_parent(parent_pid)
+    return run_batch_tasks(tasks)
+
+
 def _cores() -> int:
     """Usable cores (joblib counts CPU quotas and affinity, unlike os.cpu_count)."""
     from joblib import cpu_count
@@ -252,12 +273,28 @@ def _serial(tasks: list[Task], progress: RunProgress | None) -> Iterator[RunReco
         yield run_one(task, report)
 
 
+def _serial_batches(batches: list[list[Task]], progress: RunProgress | None):
+    from .batch_runs import run_batch_tasks
+
+    for batch in batches:
+        yield from run_batch_tasks(batch, progress)
+
+
 def _processes(tasks: list[Task], jobs: int) -> Iterator[RunRecord]:
     from joblib import Parallel, delayed
 
     # one task per dispatch so that each record arrives as soon as its run ends
     parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
     yield from parallel(delayed(_pool_run)(task, os.getpid()) for task in tasks)
+
+
+def _process_batches(batches: list[list[Task]], jobs: int) -> Iterator[RunRecord]:
+    from joblib import Parallel, delayed
+
+    # one batch per dispatch so that its records arrive as soon as it ends
+    parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
+    for records in parallel(delayed(_pool_batch)(batch, os.getpid()) for batch in batches):
+        yield from records
 
 
 # ----------------------------------------------------------------- a Dask cluster
@@ -307,20 +344,57 @@ def _dask(tasks: list[Task], client) -> Iterator[RunRecord]:
         fut.release()
 
 
+def _dask_batches(batches: list[list[Task]], client) -> Iterator[RunRecord]:
+    from dask.distributed import as_completed
+
+    from .batch_runs import run_batch_tasks
+
+    futures = client.map(run_batch_tasks, batches, pure=False)
+    members = {f.key: b for f, b in zip(futures, batches, strict=True)}
+    for fut in as_completed(futures):
+        try:
+            yield from fut.result()
+        except Exception as exc:  # the worker itself died (killed, out of memory)
+            error = f"Dask worker failed: {type(exc).__name__}: {exc}"
+            for t in members[fut.key]:
+                yield RunRecord(t.run_id, "failed", error, {}, float("nan"))
+        fut.release()
+
+
 def run_tasks(
     tasks: list[Task],
     jobs: int | None = None,
     client=None,
     progress: RunProgress | None = None,
+    batch_size: int | None = None,
 ) -> Iterator[RunRecord]:
     """Run tasks: on a Dask ``client`` if given, else on ``jobs`` local processes
-    (default: all cores; 1 runs them here, in order). Yields one :class:`RunRecord`
-    per task as the runs finish (any order with more than one worker).
+    (default: all cores; 1 runs them here). Yields one :class:`RunRecord` per task as
+    the runs finish (any order with more than one worker).
+
+    Runs go in batches (:mod:`.batch_runs`: one joblib or Dask task each, many closed
+    loops advanced together in one process) of ``batch_size`` runs (default: chosen
+    from the number of runs and workers); ``batch_size=1`` runs each task alone on
+    the serial loop (:func:`run_one`, the very numbers of ``simulate``).
 
     ``progress(run_id, done, total)`` reports the samples of each run; only the
     serial path (``jobs=1``, no client) calls it.
     """
+    if not tasks:
+        return iter(())
+    if batch_size is not None and batch_size < 1:
+        raise ValueError(f"batch_size must be >= 1, got {batch_size}")
+    workers = max(1, min(jobs or _cores(), len(tasks)))
+    if batch_size == 1:
+        if client is not None:
+            return _dask(tasks, client)
+        return _serial(tasks, progress) if workers == 1 else _processes(tasks, workers)
+    from .batch_runs import plan
+
     if client is not None:
-        return _dask(tasks, client)
-    jobs = max(1, min(jobs or _cores(), len(tasks)))
-    return _serial(tasks, progress) if jobs == 1 else _processes(tasks, jobs)
+        threads = sum(client.nthreads().values()) or 1  # the cluster's workers
+        return _dask_batches(plan(tasks, threads, batch_size), client)
+    batches = plan(tasks, workers, batch_size)
+    if workers == 1 or len(batches) == 1:
+        return _serial_batches(batches, progress)
+    return _process_batches(batches, workers)
