@@ -20,3 +20,12 @@ FormatOption = Annotated[str, typer.Option("--format", help="Figure file format:
 FpsOption = Annotated[
     float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
 ]
+
+BatchSizeOption = Annotated[
+    int | None,
+    typer.Option(
+        "--batch-size",
+        min=1,
+        help="Runs advanced together in one process (default: automatic; 1: one at a time).",
+    ),
+]

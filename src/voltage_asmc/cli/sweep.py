@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
+from .options import BatchSizeOption
 
 
 def sweep(
@@ -48,6 +49,7 @@ def sweep(
             "chattering.",
         ),
     ] = "rms_error_steady",
+    batch_size: BatchSizeOption = None,
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
     from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
@@ -68,6 +70,7 @@ def sweep(
                 keep_timeseries=keep_timeseries,
                 metric=metric,
                 progress=bar,
+                batch_size=batch_size,
             )
     except KeyboardInterrupt:
         raise SweepInterrupted() from None

@@ -137,7 +137,9 @@ def run_comparison(
             progress(order[run_id], done, total)
 
     results: dict[str, Result] = {}
-    for record in run_tasks(tasks, jobs=1, progress=report):
+    # each controller alone on the serial loop: its Result is the very one of `simulate`
+    # (a batch of different control laws gains nothing over running them one by one)
+    for record in run_tasks(tasks, jobs=1, progress=report, batch_size=1):
         if not record.ok:
             raise _failure(order[record.run_id], record) from None
         results[order[record.run_id]] = record.result

@@ -28,10 +28,11 @@ checks the sweep file). The samples therefore depend only on the seed and the
 ``random:`` section (not on the YAML key order, the machine or the workers).
 
 Engine (:mod:`voltage_asmc.studies.engine`): joblib process workers (``jobs``,
-default all cores) or a Dask distributed cluster (``scheduler``). A worker
-receives the base config as plain data plus the run's values, builds the robot
-itself and caches it per process; no Pinocchio object crosses a process
-boundary. The parent writes one CSV row per finished run
+default all cores) or a Dask distributed cluster (``scheduler``), each given batches
+of runs (``batch_size``, default automatic) that it advances together
+(:mod:`voltage_asmc.studies.batch_runs`). A worker receives the base config as plain
+data plus the runs' values, builds the robot itself and caches it per process; no
+Pinocchio object crosses a process boundary. The parent writes one CSV row per finished run
 (:mod:`voltage_asmc.studies.sweep_table`) and the summary at the end
 (:mod:`voltage_asmc.studies.sweep_summary`).
 """
@@ -110,6 +111,7 @@ def run_sweep(
     keep_timeseries: bool = False,
     metric: str = "rms_error_steady",
     progress: Callable[[int, int], None] | None = None,
+    batch_size: int | None = None,
 ) -> SweepOutcome:
     """Run every run of a sweep not yet recorded in ``out_dir/sweep.csv``.
 
@@ -123,6 +125,8 @@ def run_sweep(
         resume: skip the runs already in ``sweep.csv`` (else an existing one is an error).
         metric: metric of the summary (a key of :data:`voltage_asmc.results.metrics.METRICS`).
         progress: ``progress(runs recorded, runs in the sweep)``.
+        batch_size: runs advanced together in one process (default: chosen from the
+            number of runs and workers; 1: each run alone, as ``simulate`` runs it).
 
     Raises:
         ConfigError: bad sweep file, base config, metric, or an out_dir that holds
@@ -133,8 +137,11 @@ def run_sweep(
     out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
     # the base config must be valid by itself: it fixes the joints (the CSV columns)
     robot = cached_robot(config_from_dict(sw.base_data, sw.base))
+    if batch_size is not None and batch_size < 1:
+        raise ConfigError(f"--batch-size must be >= 1, got {batch_size}", "--batch-size")
+    engine = {"jobs": jobs, "batch_size": batch_size}
     with cluster(scheduler) as client:  # reach the cluster before anything is written
-        return _run(sw, out, client, jobs, resume, keep_timeseries, metric, progress, robot)
+        return _run(sw, out, client, engine, resume, keep_timeseries, metric, progress, robot)
 
 
 def _tasks(sw: Sweep, out: Path, done: set[int], keep_timeseries: bool) -> list[Task]:
@@ -157,7 +164,7 @@ def _run(
     sw: Sweep,
     out: Path,
     client,
-    jobs: int | None,
+    engine: dict,
     resume: bool,
     keep_timeseries: bool,
     metric: str,
@@ -179,7 +186,7 @@ def _run(
     if progress is not None:
         progress(count, total)
     try:
-        for record in run_tasks(tasks, jobs, client) if tasks else ():
+        for record in run_tasks(tasks, client=client, **engine) if tasks else ():
             table.append(record_row(record, values[record.run_id], sw.keys, columns))
             count += 1
             if progress is not None:

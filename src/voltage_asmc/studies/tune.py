@@ -78,6 +78,10 @@ __all__ = ["TrialCost", "TuneInterrupted", "TuneOutcome", "best_data", "evaluate
 
 DURATION = "simulation.duration"
 
+#: trials each worker runs together per round by default (a batch of the engine): more
+#: trials per minute, at the price of fewer rounds for TPE to learn from
+TRIALS_PER_BATCH = 16
+
 
 class TuneInterrupted(VoltageAsmcError):
     """Ctrl-C during a tuning (exit code 130)."""
@@ -175,6 +179,7 @@ def run_tuning(
     out_dir: str | Path | None = None,
     scheduler: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    batch_size: int | None = None,
 ) -> TuneOutcome:
     """Tune the gains of ``config``'s ``tune:`` section; write DIR/trials.csv, best.yaml.
 
@@ -186,6 +191,9 @@ def run_tuning(
         out_dir: output folder (default ``<output.dir>-tune``).
         scheduler: Dask scheduler address instead of local processes.
         progress: ``progress(finished trials, trials)``.
+        batch_size: trials each worker runs together per round (default
+            :data:`TRIALS_PER_BATCH`; 1: one trial per worker and round, the baseline
+            alone first).
 
     Raises:
         ConfigError: no or a bad ``tune:`` section, a bad storage, or reference
@@ -197,6 +205,8 @@ def run_tuning(
     seed = cfg.tune.seed if seed is None else seed
     if trials < 1 or jobs < 1:
         raise ConfigError("--trials and --jobs must be >= 1", "--trials")
+    if batch_size is not None and batch_size < 1:
+        raise ConfigError(f"--batch-size must be >= 1, got {batch_size}", "--batch-size")
     tuning = _Tuning.of(file, data, cfg)
     reference = given_reference(cfg.tune, len(tuning.joints), file)
     out = Path(out_dir) if out_dir is not None else output_dir(cfg, "-tune")
@@ -205,8 +215,30 @@ def run_tuning(
         study = tune_study.open_study(file, cfg, storage, seed)
         stored = tune_study.resume(study, own)
         reference = stored if reference is None else reference
-        reference = _trial_batches(study, tuning, reference, trials, jobs, client, progress)
+        rounds = _Rounds(jobs, TRIALS_PER_BATCH if batch_size is None else batch_size, cfg)
+        reference = _trial_batches(study, tuning, reference, trials, rounds, client, progress)
     return write_tuning(out, study, file, data, cfg, tuning.ranges, reference)
+
+
+@dataclass(frozen=True)
+class _Rounds:
+    """How many trials are asked, run and told at a time."""
+
+    jobs: int  # workers
+    batch: int  # trials per worker and round
+    startup: int  # the sampler's random trials (tune.startup_trials)
+
+    def __init__(self, jobs: int, batch: int, cfg: Config):
+        object.__setattr__(self, "jobs", jobs)
+        object.__setattr__(self, "batch", batch)
+        object.__setattr__(self, "startup", cfg.tune.startup_trials)
+
+    def size(self, done: int, left: int, reference_known: bool) -> int:
+        """Trials of the next round, ``done`` being finished and ``left`` to go."""
+        if self.batch == 1:  # one per worker; without a reference the baseline first, alone
+            return 1 if not reference_known else min(self.jobs, left)
+        # the random startup trials do not depend on any result: all in one round
+        return min(max(self.jobs * self.batch, self.startup - done), left)
 
 
 def _trial_batches(
@@ -214,22 +246,22 @@ def _trial_batches(
     tuning: _Tuning,
     reference: dict[str, np.ndarray] | None,
     trials: int,
-    jobs: int,
+    rounds: _Rounds,
     client,
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, np.ndarray]:
-    """Ask, run and tell batches of ``jobs`` trials until ``trials`` are finished;
-    returns the reference terms (measured by the first, baseline trial if not given)."""
+    """Ask, run and tell rounds of trials until ``trials`` are finished; returns the
+    reference terms (measured by the baseline trial, the first, if not given)."""
     dists = tune_study.distributions(tuning.ranges)
     done = tune_study.finished(study)
     if progress is not None:
         progress(min(done, trials), trials)
     while done < trials:
-        # without a reference the baseline runs alone first: it normalises the others
-        size = 1 if reference is None else min(jobs, trials - done)
+        size = rounds.size(done, trials - done, reference is not None)
         batch = tune_study.ask(study, dists, size)
         tasks = [tuning.task(t.number, t.params) for t in batch]
-        records = {r.run_id: r for r in run_tasks(tasks, jobs, client)}
+        engine = {"batch_size": rounds.batch, "jobs": rounds.jobs}
+        records = {r.run_id: r for r in run_tasks(tasks, client=client, **engine)}
         if reference is None:
             first = records[batch[0].number]
             if not first.ok:

@@ -51,11 +51,22 @@ def study_identity(cfg: Config) -> str:
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
+def _sampler(seed: int, cfg: Config):
+    """TPE with ``tune.startup_trials`` random trials first. Trials asked together (a
+    round of several) see the ones still running as bad (the constant liar), so that
+    they spread out instead of crowding one spot; one at a time, that changes nothing."""
+    import optuna
+
+    return optuna.samplers.TPESampler(
+        seed=seed, n_startup_trials=cfg.tune.startup_trials, constant_liar=True
+    )
+
+
 def _create(file: Path, cfg: Config, storage: str | None, seed: int):
     import optuna
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    sampler = optuna.samplers.TPESampler(seed=seed, n_startup_trials=cfg.tune.startup_trials)
+    sampler = _sampler(seed, cfg)
     try:
         return optuna.create_study(
             study_name=f"voltage-asmc:{file.stem}",
@@ -81,14 +92,11 @@ def open_study(file: Path, cfg: Config, storage: str | None, seed: int):
     Raises:
         ConfigError: the storage cannot be opened, or holds a study of another config.
     """
-    import optuna
 
     study = _create(file, cfg, storage, seed)
     existing = len(study.get_trials(deepcopy=False))
     if existing:  # a resumed study: a fresh stream, else it would redo the first trials
-        study.sampler = optuna.samplers.TPESampler(
-            seed=seed + existing, n_startup_trials=cfg.tune.startup_trials
-        )
+        study.sampler = _sampler(seed + existing, cfg)
     ident = study_identity(cfg)
     old = study.user_attrs.get("identity")
     if old is None:
