@@ -22,9 +22,9 @@ def test_simulate_writes_results_and_prints_metrics(scara_config, tmp_path, caps
         capsys,
     )
     assert code == 0
-    assert {"config.yaml", "metrics.json", "timeseries.csv", "timeseries.npz"} <= {
-        p.name for p in out.iterdir()
-    }
+    written = {p.name for p in out.iterdir()}
+    assert {"config.yaml", "metrics.json", "timeseries.npz"} <= written
+    assert "timeseries.csv" not in written  # the CSV only with --csv
     assert "rms_error_steady" in stdout and "joint3 [m]" in stdout
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temp left
 
@@ -37,9 +37,12 @@ def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tm
     assert sorted(p.name for p in out.iterdir()) == [
         "config.yaml",
         "metrics.json",
-        "timeseries.csv",
         "timeseries.npz",
     ]
+    code, _, _ = run(["simulate", str(scara_config), "--out", str(out), *args, "--csv"], capsys)
+    assert code == 0 and (out / "timeseries.csv").is_file()
+    header = (out / "timeseries.csv").open().readline()
+    assert header.startswith("t [s],q.joint1 [rad],q.joint2 [rad],q.joint3 [m],")
 
 
 def test_console_script_error_has_no_traceback(scara_config, tmp_path):

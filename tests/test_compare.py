@@ -103,7 +103,6 @@ def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
             "config.yaml",
             "figures",
             "metrics.json",
-            "timeseries.csv",
             "timeseries.npz",
         ]
         figures = {p.name for p in (folder / name / "figures").iterdir()}

@@ -39,7 +39,13 @@ def small_result(**changes) -> Result:
 
 
 def test_save_and_load_round_trip(scara_result, tmp_path):
-    folder = scara_result.save(tmp_path / "run")
+    light = scara_result.save(tmp_path / "light")  # the CSV only on request
+    assert sorted(p.name for p in light.iterdir()) == [
+        "config.yaml",
+        "metrics.json",
+        "timeseries.npz",
+    ]
+    folder = scara_result.save(tmp_path / "run", csv=True)
     assert sorted(p.name for p in folder.iterdir()) == [
         "config.yaml",
         "metrics.json",
@@ -107,7 +113,7 @@ def test_csv_header_units_come_from_the_registry(tmp_path):
     assert table.shape == (3, len(names))
     np.testing.assert_array_equal(table[:, 5:7], r["P_hat"][:, 0, :])
     assert SIGNALS["q_dot_meas"].unit == "{q}/s"
-    r.save(tmp_path / "r")
+    r.save(tmp_path / "r", csv=True)
     header = (tmp_path / "r" / "timeseries.csv").read_text().splitlines()[0]
     assert header == ",".join(names)
 

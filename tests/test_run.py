@@ -85,9 +85,9 @@ def test_metrics_carry_the_run_facts_and_joint_units(short_result):
 def test_api_writes_the_same_result_folder_as_the_cli(scara_config, tmp_path, capsys):
     """va.simulate(cfg).save(d) and `voltage-asmc simulate` write the same metrics.json
     (but the wall time), config.yaml and time series."""
-    api = va.simulate(va.load_config(scara_config, SHORT)).save(tmp_path / "api")
+    api = va.simulate(va.load_config(scara_config, SHORT)).save(tmp_path / "api", csv=True)
     cli = tmp_path / "cli"
-    argv = ["simulate", str(scara_config), "--out", str(cli), "--no-plots", "--no-html"]
+    argv = ["simulate", str(scara_config), "--out", str(cli), "--no-plots", "--no-html", "--csv"]
     assert main([*argv, "--set", SHORT[0]]) == 0
     capsys.readouterr()
     a, c = (json.loads((d / "metrics.json").read_text()) for d in (api, cli))

@@ -9,7 +9,7 @@ import typer
 
 from ..studies.compare import DEFAULT_CONTROLLERS
 from .console import err
-from .options import FormatOption, SetOption
+from .options import CsvOption, FormatOption, SetOption
 
 
 def compare(
@@ -29,6 +29,7 @@ def compare(
     overrides: SetOption = None,
     fmt: FormatOption = "png",
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
+    csv: CsvOption = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
@@ -61,7 +62,7 @@ def compare(
         for bar in bars.values():
             bar.close()
     title = f"{', '.join(names)} on {config}"
-    folder = write_comparison(results, target, title=title, fmt=None if no_plots else fmt)
+    folder = write_comparison(results, target, title=title, fmt=None if no_plots else fmt, csv=csv)
     # stdout is exactly comparison.md (so `compare ... > table.md` is the same file)
     typer.echo((folder / "comparison.md").read_text(), nl=False)
     err.print(f"results written to {folder}", highlight=False)

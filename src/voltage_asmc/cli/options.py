@@ -29,3 +29,7 @@ BatchSizeOption = Annotated[
         help="Runs advanced together in one process (default: automatic; 1: one at a time).",
     ),
 ]
+
+CsvOption = Annotated[
+    bool, typer.Option("--csv", help="Also write DIR/timeseries.csv (every signal as text).")
+]

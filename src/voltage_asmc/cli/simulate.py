@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import FormatOption, FpsOption, SetOption
+from .options import CsvOption, FormatOption, FpsOption, SetOption
 
 
 def simulate(
@@ -25,9 +25,10 @@ def simulate(
         bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
     ] = False,
     fps: FpsOption = 30.0,
+    csv: CsvOption = False,
 ) -> None:
-    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
-    metrics.json, figures/ and animation.html."""
+    """Run one closed-loop simulation and write config.yaml, timeseries.npz (and .csv
+    with --csv), metrics.json, figures/ and animation.html."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
     from ..sim import build, load_config
@@ -47,6 +48,7 @@ def simulate(
         setup.robot,
         fmt=None if no_plots else fmt,
         fps=None if no_html else fps,
+        csv=csv,
     )
     m = result.metrics
     print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))

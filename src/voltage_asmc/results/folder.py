@@ -2,7 +2,7 @@
 
 A run's folder (:func:`write_run`; :func:`write_run_folder`: all or nothing)::
 
-    DIR/config.yaml, timeseries.npz, timeseries.csv, metrics.json   (Result.write)
+    DIR/config.yaml, timeseries.npz, metrics.json   (Result.write; timeseries.csv on request)
     DIR/figures/        the run's figures (optional)
     DIR/animation.html  the 3-D animation (optional)
 """
@@ -35,11 +35,13 @@ def write_run(
     *,
     fmt: str | None = "png",
     fps: float | None = 30.0,
+    csv: bool = False,
 ) -> None:
     """Write one run into the existing ``folder`` (not atomic by itself): the result
-    files, ``figures/`` in ``fmt`` (png | svg | pdf; ``None`` for none) and
-    ``animation.html`` at ``fps`` [1/s] (``None`` for none; it needs the run's ``robot``)."""
-    result.write(folder)
+    files (``timeseries.csv`` too with ``csv``), ``figures/`` in ``fmt`` (png | svg |
+    pdf; ``None`` for none) and ``animation.html`` at ``fps`` [1/s] (``None`` for none;
+    it needs the run's ``robot``)."""
+    result.write(folder, csv=csv)
     if fmt is not None:
         from .figures import write_figures
 
@@ -57,9 +59,10 @@ def write_run_folder(
     *,
     fmt: str | None = "png",
     fps: float | None = 30.0,
+    csv: bool = False,
 ) -> Path:
     """:func:`write_run` all or nothing: everything is written inside one temporary
     folder that replaces ``folder`` at the end. Returns the resolved folder."""
     with atomic_dir(folder) as tmp:
-        write_run(result, tmp, robot, fmt=fmt, fps=fps)
+        write_run(result, tmp, robot, fmt=fmt, fps=fps, csv=csv)
     return Path(folder).resolve()

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .signals import SIGNALS, joint_units
+from .spool import row_blocks
 
 _E = SIGNALS["q"].unit  # e = q_d - q has the unit of q
 _U = SIGNALS["U"].unit
@@ -41,23 +42,70 @@ def compute_metrics(
     U_max: np.ndarray,
     steady_after: float,
 ) -> dict[str, list[float]]:
-    """Metrics of :data:`METRICS` from logged arrays (t: (N,), others (N, n))."""
-    e = q_d - q
-    steady = t >= steady_after
-    if not steady.any():
-        steady = np.zeros_like(t, dtype=bool)
-        steady[-1] = True
+    """Metrics of :data:`METRICS` from logged arrays (t: (N,), others (N, n)).
+
+    The rows are taken in blocks (:func:`~voltage_asmc.results.spool.row_blocks`), so
+    that a long log on disk is never in memory at once; every sum runs over the rows in
+    order, carried from block to block, so the numbers do not depend on the block size.
+    """
+    t = np.asarray(t, dtype=float)
+    steady_only_last = not np.any(t >= steady_after)  # then the last sample alone
     duration = float(t[-1] - t[0]) if len(t) > 1 else 1.0
-    abs_e = np.abs(e)
-    iae = np.sum(0.5 * (abs_e[1:] + abs_e[:-1]) * np.diff(t)[:, None], axis=0)
+    n = np.shape(q)[-1]
+    acc = {k: _Sum(n) for k in ("e2", "e2_steady", "iae", "U2", "saturated", "chattering")}
+    max_e_steady, max_U = np.full(n, -np.inf), np.full(n, -np.inf)
+    steady_rows = 0
+    prev = None  # (t, |e|, U) of the last row of the previous block
+    for start, stop, (q_b, q_d_b, U_b, U_cmd_b) in row_blocks([q, q_d, U, U_cmd]):
+        t_b = t[start:stop]
+        e = q_d_b - q_b
+        abs_e = np.abs(e)
+        if steady_only_last:
+            steady = np.arange(start, stop) == len(t) - 1
+        else:
+            steady = t_b >= steady_after
+        acc["e2"].add(e**2)
+        acc["e2_steady"].add(e[steady] ** 2)
+        steady_rows += int(np.count_nonzero(steady))
+        if steady.any():
+            np.maximum(max_e_steady, np.max(abs_e[steady], axis=0), out=max_e_steady)
+        acc["U2"].add(U_b**2)
+        np.maximum(max_U, np.max(np.abs(U_b), axis=0), out=max_U)
+        acc["saturated"].add((np.abs(U_cmd_b) > U_max).astype(float))
+        if prev is not None:  # the pair that straddles the blocks
+            t_b, abs_e, U_b = (
+                np.concatenate([p[None], x]) for p, x in zip(prev, (t_b, abs_e, U_b), strict=True)
+            )
+        acc["iae"].add(0.5 * (abs_e[1:] + abs_e[:-1]) * np.diff(t_b)[:, None])
+        acc["chattering"].add(np.abs(np.diff(U_b, axis=0)))
+        prev = (t_b[-1], abs_e[-1], U_b[-1])
+    rows = len(t)
     out = {
-        "rms_error": np.sqrt(np.mean(e**2, axis=0)),
-        "rms_error_steady": np.sqrt(np.mean(e[steady] ** 2, axis=0)),
-        "max_abs_error_steady": np.max(abs_e[steady], axis=0),
-        "iae": iae,
-        "rms_voltage": np.sqrt(np.mean(U**2, axis=0)),
-        "max_abs_voltage": np.max(np.abs(U), axis=0),
-        "saturation_fraction": np.mean(np.abs(U_cmd) > U_max, axis=0),
-        "chattering": np.sum(np.abs(np.diff(U, axis=0)), axis=0) / duration,
+        "rms_error": np.sqrt(acc["e2"].total / rows),
+        "rms_error_steady": np.sqrt(acc["e2_steady"].total / steady_rows),
+        "max_abs_error_steady": max_e_steady,
+        "iae": acc["iae"].total,
+        "rms_voltage": np.sqrt(acc["U2"].total / rows),
+        "max_abs_voltage": max_U,
+        "saturation_fraction": acc["saturated"].total / rows,
+        "chattering": acc["chattering"].total / duration,
     }
     return {k: [float(x) for x in v] for k, v in out.items()}
+
+
+class _Sum:
+    """A sum over rows in order, block after block: ((s + r_0) + r_1) + ..., as numpy
+    sums the rows of one array along its first axis."""
+
+    def __init__(self, n: int):
+        self.total = np.zeros(n)
+        self._started = False
+
+    def add(self, rows: np.ndarray) -> None:
+        if not len(rows):
+            return
+        if not self._started:  # numpy's sum starts from the first row, not from 0
+            self.total = np.add.reduce(rows, axis=0)
+            self._started = True
+        else:
+            self.total = np.add.reduce(np.concatenate([self.total[None], rows]), axis=0)

@@ -3,10 +3,15 @@
 On disk (``Result.save(dir)``, written atomically):
 
 * ``config.yaml``: the resolved config (reload it to repeat the run);
-* ``timeseries.npz``: one array per signal, time first, joint last;
-* ``timeseries.csv``: the same, one column per signal component and joint,
-  every header naming its unit, e.g. ``q.joint1 [rad]``;
+* ``timeseries.npz``: one array per signal, time first, joint last
+  (``np.load(DIR / "timeseries.npz")["q"]`` reads one signal);
+* ``timeseries.csv`` (on request, ``csv=True``): the same, one column per signal
+  component and joint, every header naming its unit, e.g. ``q.joint1 [rad]``;
 * ``metrics.json``: per-joint metrics (lists in joint order) and run facts.
+
+The signals may be memory maps of a log on disk (a long run,
+:func:`~voltage_asmc.sim.run.simulate`): they are then written piece by piece, never
+read into memory whole.
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import yaml
 
 from .atomic import atomic_dir
 from .signals import SIGNALS, joint_units
+from .spool import row_blocks, write_npz
 
 
 @dataclass
@@ -65,20 +71,30 @@ class Result:
 
     def columns(self) -> tuple[list[str], np.ndarray]:
         """CSV header names (with units) and the matching (N, columns) table."""
-        names, cols = ["t [s]"], [self.t[:, None]]
+        return self._names(), self._table(self.t, list(self.signals.values()))
+
+    def _names(self) -> list[str]:
+        names = ["t [s]"]
         for key, arr in self.signals.items():
             units = self.unit(key)
             lead = arr.shape[1:-1]
-            flat = arr.reshape(len(self.t), -1, self.n)
-            for j, idx in enumerate(np.ndindex(*lead) if lead else [()]):
+            for idx in np.ndindex(*lead) if lead else [()]:
                 tag = f"[{','.join(map(str, idx))}]" if idx else ""
                 for i, joint in enumerate(self.joint_names):
                     names.append(f"{key}{tag}.{joint} [{units[i]}]")
-                cols.append(flat[:, j, :])
-        return names, np.hstack(cols)
+        return names
 
-    def write(self, folder: Path) -> None:
-        """Write the four files into an existing ``folder`` (not atomic by itself)."""
+    def _table(self, t: np.ndarray, arrays: list[np.ndarray]) -> np.ndarray:
+        """The CSV table of rows ``t`` of the signals ``arrays``."""
+        cols = [t[:, None]]
+        for arr in arrays:
+            flat = arr.reshape(len(t), -1, self.n)
+            cols.extend(flat[:, j, :] for j in range(flat.shape[1]))
+        return np.hstack(cols)
+
+    def write(self, folder: Path, csv: bool = False) -> None:
+        """Write the files into an existing ``folder`` (not atomic by itself); the CSV
+        only with ``csv``."""
         folder = Path(folder)
         (folder / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
         meta = {
@@ -87,24 +103,27 @@ class Result:
             "joint_types": self.joint_types,
             "controller": self.controller,
         }
-        np.savez_compressed(
-            folder / "timeseries.npz", t=self.t, **self.signals, _meta=np.array(json.dumps(meta))
+        write_npz(
+            folder / "timeseries.npz",
+            {"t": self.t, **self.signals, "_meta": np.array(json.dumps(meta))},
         )
-        names, table = self.columns()
-        np.savetxt(
-            folder / "timeseries.csv",
-            table,
-            delimiter=",",
-            header=",".join(names),
-            comments="",
-            fmt="%.10g",
-        )
+        if csv:
+            self._write_csv(folder / "timeseries.csv")
         (folder / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
 
-    def save(self, folder: str | Path) -> Path:
-        """Write the result to ``folder`` atomically (all files or none); return it."""
+    def _write_csv(self, path: Path) -> None:
+        """The CSV, written block of rows by block (a long log is never whole in memory)."""
+        with open(path, "w") as f:
+            f.write(",".join(self._names()) + "\n")
+            arrays = [self.t, *self.signals.values()]
+            for _, _, (t, *signals) in row_blocks(arrays):
+                np.savetxt(f, self._table(t, signals), delimiter=",", fmt="%.10g")
+
+    def save(self, folder: str | Path, csv: bool = False) -> Path:
+        """Write the result to ``folder`` atomically (all files or none); return it.
+        ``csv``: also ``timeseries.csv``."""
         with atomic_dir(folder) as tmp:
-            self.write(tmp)
+            self.write(tmp, csv=csv)
         return Path(folder).resolve()
 
 

@@ -24,6 +24,7 @@ change at a control sample (:class:`EventSchedule`, ``plant.payload``).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -146,6 +147,7 @@ def run_loop(
     sensors: Sensors | None = None,
     events: Sequence[PlantEvent] = (),
     progress: Progress | None = None,
+    spool: str | Path | None = None,
 ) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
     """Run the sampled closed loop on any :class:`Plant` from x0 with U_max [V].
 
@@ -153,7 +155,8 @@ def run_loop(
     ``sensors.measure(q, q_dot)`` instead of the plant's q, q_dot (logged as q_meas,
     q_dot_meas); ``events`` change the plant during the run (:class:`EventSchedule`);
     ``options.delay_samples`` delays the applied voltage (:class:`DelayLine`).
-    ``progress(k, N)`` is called about 200 times.
+    ``progress(k, N)`` is called about 200 times. With a ``spool`` folder the log is
+    written there as the run goes (:class:`~voltage_asmc.sim.log.Log`).
 
     Returns (t, signals, rk4_steps): the times [s] of the kept samples, the logged
     signals (:meth:`Log.signals`) and the number of RK4 steps taken.
@@ -162,7 +165,8 @@ def run_loop(
     N, sub = options.samples, options.substeps
     if sensors is not None:
         sensors.reset()
-    log = Log(plant, controller, options.logged_samples(), Ts, measured=sensors is not None)
+    kept = options.logged_samples()
+    log = Log(plant, controller, kept, Ts, measured=sensors is not None, spool=spool)
     schedule = EventSchedule(events, Ts)
     delay = DelayLine(options.delay_samples, n) if options.delay_samples > 0 else None
     guard = DivergenceGuard(options.max_speed, options.names(n), n)

@@ -8,7 +8,11 @@ study.
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 import time
+import weakref
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -23,9 +27,12 @@ from .loop import Progress, run_loop
 from .options import LoopOptions
 from .setup import Setup, build
 
+#: runs with more logged samples than this stream their log to disk (100 s at 1 kHz)
+SPOOL_ABOVE = 100_000
+
 
 def run_setup(
-    setup: Setup, progress: Progress | None = None
+    setup: Setup, progress: Progress | None = None, spool: str | Path | None = None
 ) -> tuple[np.ndarray, dict[str, np.ndarray], int]:
     """:func:`~voltage_asmc.sim.loop.run_loop` on a built setup with its config's
     ``simulation:`` options; (t [s], signals, rk4_steps)."""
@@ -40,6 +47,7 @@ def run_setup(
         sensors=setup.sensors,
         events=setup.events,
         progress=progress,
+        spool=spool,
     )
 
 
@@ -66,10 +74,19 @@ def run_metrics(
     return metrics
 
 
-def simulate(config: Config | Setup, progress: Progress | None = None) -> Result:
+def simulate(
+    config: Config | Setup,
+    progress: Progress | None = None,
+    spool: str | Path | None = None,
+) -> Result:
     """Run the config's closed loop; return a :class:`Result` with metrics.
 
     ``progress(k, N)`` is called about 200 times during the run.
+
+    The log of a run of more than :data:`SPOOL_ABOVE` logged samples (or of any run,
+    given a ``spool`` folder) is written to disk as the run goes, one ``.npy`` file per
+    signal, and the Result's signals are read-only memory maps of those files: without
+    a ``spool`` they lie in a temporary folder that lives as long as the Result.
 
     Raises:
         ConfigError: the config cannot be built (bad robot, lengths, limits).
@@ -78,15 +95,24 @@ def simulate(config: Config | Setup, progress: Progress | None = None) -> Result
     setup = config if isinstance(config, Setup) else build(config)
     cfg = setup.config
     setup.controller.reset()
+    temporary = None
+    rows = len(LoopOptions.from_config(cfg.simulation).logged_samples())
+    if spool is None and rows > SPOOL_ABOVE:
+        spool = temporary = tempfile.mkdtemp(prefix="voltage-asmc-log-")
     start = time.perf_counter()
     try:
-        t, signals, steps = run_setup(setup, progress)
-    except SimulationError as exc:
-        if cfg.source is None:
-            raise
-        raise located(exc, cfg) from None
+        t, signals, steps = run_setup(setup, progress, spool)
+    except BaseException as exc:
+        if temporary is not None:
+            shutil.rmtree(temporary, ignore_errors=True)
+        if isinstance(exc, SimulationError) and cfg.source is not None:
+            raise located(exc, cfg) from None
+        raise
     wall = time.perf_counter() - start
-    return make_result(setup, t, signals, steps, wall)
+    result = make_result(setup, t, signals, steps, wall)
+    if temporary is not None:  # the files go when the Result goes
+        weakref.finalize(result, shutil.rmtree, temporary, True)
+    return result
 
 
 def make_result(

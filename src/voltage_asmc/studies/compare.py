@@ -151,10 +151,12 @@ def write_comparison(
     folder: str | Path,
     title: str | None = None,
     fmt: str | None = "png",
+    csv: bool = False,
 ) -> Path:
     """Write every result folder, comparison.csv and comparison.md into ``folder``;
     with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's figures in
-    ``<name>/figures/`` and the overlays of all runs in ``figures/``.
+    ``<name>/figures/`` and the overlays of all runs in ``figures/``; with ``csv`` each
+    run's ``timeseries.csv``.
 
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
@@ -165,7 +167,8 @@ def write_comparison(
     with atomic_dir(folder) as tmp:
         for name, result in results.items():
             (tmp / name).mkdir()
-            write_run(result, tmp / name, fmt=fmt, fps=None)  # as simulate, without the animation
+            # as simulate, without the animation
+            write_run(result, tmp / name, fmt=fmt, fps=None, csv=csv)
         if fmt is not None:
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
