@@ -9,28 +9,37 @@ Python API (the CLI does the same)::
     result.save("results/scara")
     again = va.load_result("results/scara")
 
-The studies (``run_comparison``, ``load_sweep``/``run_sweep``, ``run_tuning``) are
-imported on first use, so that ``import voltage_asmc`` stays light.
+Every name is imported on first use, so that ``import voltage_asmc`` stays light.
 """
 
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import _legacy
-from .config import Config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
-from .model.robot import Robot
-from .results.result import Result, load_result
-from .sim import build, load_config, simulate
+
+if TYPE_CHECKING:
+    from .config import Config
+    from .model.robot import Robot
+    from .results.result import Result, load_result
+    from .sim import build, load_config, simulate
 
 __version__ = "0.1.0"
 
 _legacy.install()
 
-#: public name -> module that defines it, imported on first access
+#: public name -> module that defines it, imported on first access (so that the
+#: command line's help, which imports this package, does not load Pinocchio)
 _LAZY = {
+    "Config": "config",
+    "Robot": "model.robot",
+    "Result": "results.result",
+    "load_result": "results.result",
+    "build": "sim",
+    "load_config": "sim",
+    "simulate": "sim",
     "run_comparison": "studies.compare",
     "write_comparison": "studies.compare",
     "load_sweep": "studies.sweep",

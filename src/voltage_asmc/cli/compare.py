@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from ..studies.compare import DEFAULT_CONTROLLERS
+from ..studies import DEFAULT_CONTROLLERS
 from .console import err
 from .options import CsvOption, FormatOption, SetOption
 
@@ -33,7 +33,6 @@ def compare(
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
-    from ..results.figures import check_format
     from ..sim import load_config
     from ..studies.compare import (
         default_out_dir,
@@ -43,7 +42,10 @@ def compare(
     )
     from .progress import DelayedProgress
 
-    check_format(fmt)
+    if not no_plots:  # the figure modules (matplotlib) only when figures are drawn
+        from ..results.figures import check_format
+
+        check_format(fmt)
     names = parse_controllers(controllers)
     cfg = load_config(config, overrides)
     target = out_dir if out_dir is not None else default_out_dir(cfg)

@@ -29,14 +29,16 @@ def simulate(
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.npz (and .csv
     with --csv), metrics.json, figures/ and animation.html."""
-    from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
     from ..sim import build, load_config
     from ..sim import simulate as run
     from .progress import DelayedProgress
     from .tables import metrics_table
 
-    check_format(fmt)
+    if not no_plots:  # the figure modules (matplotlib) only when figures are drawn
+        from ..results.figures import check_format
+
+        check_format(fmt)
     cfg = load_config(config, overrides)
     setup = build(cfg)
     target = out_dir if out_dir is not None else output_dir(cfg)

@@ -33,6 +33,7 @@ from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
 from ..results.folder import output_dir, write_run
 from ..results.result import Result
+from . import DEFAULT_CONTROLLERS
 from .compare_report import BETTER, comparison_csv, comparison_markdown, comparison_rows
 from .engine import RunRecord, Task, cached_robot, run_tasks
 
@@ -49,8 +50,6 @@ __all__ = [
     "write_comparison",
 ]
 
-#: the paper's comparison (Section V): proposed controller, eq. (32), eqs. (33)-(34)
-DEFAULT_CONTROLLERS: tuple[str, ...] = ("asmc", "smc", "dsmc")
 
 #: progress callback: (controller name, samples done, samples total)
 CompareProgress = Callable[[str, int, int], None]
@@ -161,8 +160,6 @@ def write_comparison(
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
     """
-    from ..results.figures import compare_figures
-
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder) as tmp:
         for name, result in results.items():
@@ -170,6 +167,8 @@ def write_comparison(
             # as simulate, without the animation
             write_run(result, tmp / name, fmt=fmt, fps=None, csv=csv)
         if fmt is not None:
+            from ..results.figures import compare_figures
+
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
         (tmp / "comparison.md").write_text(markdown)
