@@ -84,10 +84,11 @@ def _file_rows(a: np.ndarray, start: int, stop: int) -> np.ndarray | None:
 
 
 def row_blocks(
-    arrays: Sequence[np.ndarray], block: int = BLOCK
+    arrays: Sequence[np.ndarray], block: int | None = None
 ) -> Iterator[tuple[int, int, list[np.ndarray]]]:
     """(start, stop, rows start..stop of each array) for consecutive row blocks of
-    arrays with equal first dimensions."""
+    arrays with equal first dimensions (``block`` rows each, default :data:`BLOCK`)."""
+    block = BLOCK if block is None else block
     rows = len(arrays[0])
     for start in range(0, rows, block):
         stop = min(rows, start + block)
