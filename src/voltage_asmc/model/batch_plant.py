@@ -88,6 +88,7 @@ class BatchElectricRobot:
         self._T4 = np.empty((4, 3, B, n))
         self._sum = np.empty((3, B, n))
         self._W = np.empty((4, 1, 1, 1))
+        self._fresh = False  # _acc_K holds q_ddot at the current X
         self.models_changed()
 
     # ---------------------------------------------------------------- views of the state
@@ -106,10 +107,6 @@ class BatchElectricRobot:
     def state(self) -> np.ndarray:
         """[q, q_dot, Ia] (3, B, n), a live view."""
         return self.X[:3]
-
-    def set_state(self, b: int, x: np.ndarray) -> None:
-        """Put run b at state x = [q, q_dot, Ia] (3n,)."""
-        self.X[:3, b] = np.asarray(x, dtype=float).reshape(3, self.n)
 
     # ---------------------------------------------------------------- models and input
 
@@ -167,6 +164,7 @@ class BatchElectricRobot:
         """q_ddot (B, n) at the current state (a new array); it does not depend on the
         input, as tau = k_t Ia - b q_dot."""
         self._stage(*self._at_x)
+        self._fresh = True  # the next step's first stage is this very ABA: reused
         return self._acc_K[V].copy()
 
     def advance(self, t0: float, steps: int, disturbances) -> None:
@@ -189,7 +187,12 @@ class BatchElectricRobot:
             t = t0 + j * h0 + nudge
             if update(t, D):
                 refresh()
-            self._stage(*first)
+            if self._fresh:  # q_ddot at X is known (acceleration): the linear blocks only
+                self._stage(*first, aba=False)
+                np.copyto(K[0, V], self._acc_K[V])
+                self._fresh = False
+            else:
+                self._stage(*first)
             for i, stage in enumerate(later):  # stage states x + c k, c = h/2, h/2, h
                 if i != 1 and update(t + (half if i == 0 else h), D):
                     refresh()
@@ -201,11 +204,13 @@ class BatchElectricRobot:
             np.add.reduce(T4, axis=0, out=total)
             add(x3, total, out=x3)
 
-    def _stage(self, Z, P, pooled, single) -> None:
+    def _stage(self, Z, P, pooled, single, aba: bool = True) -> None:
         """One stage derivative: the linear blocks, then ABA (see the module)."""
         T = self._T
         np.multiply(self.C, Z, out=T)
         np.add.reduce(T, axis=1, out=P)  # (C0 z0 + C1 z1) + C2 z2, in that order
+        if not aba:
+            return
         for pool, q, v, tau, a in pooled:
             pin.abaInParallel(1, pool, q, v, tau, a)
         for model, data, q, v, tau, a in single:
