@@ -162,6 +162,8 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
     # error metrics of a robustness sweep often span decades
     log = values.size > 0 and values.min() > 0 and values.max() / values.min() > 100
     for j, ax in enumerate(axes[:, 0]):
+        # one boxplot call per controller (a call per box is slow for a large grid)
+        boxes: dict[int, tuple[list, list]] = {}
         for g in stats:
             c = controllers.index(g.controller)
             x = labels.index(", ".join(g.values.values()) or "all runs")
@@ -178,20 +180,27 @@ def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str],
                     rotation=90,
                 )
                 continue
-            column = g.samples[:, j]
+            positions, columns = boxes.setdefault(c, ([], []))
+            positions.append(x)
+            columns.append(g.samples[:, j])
+        for c, (positions, columns) in boxes.items():
+            colour = colours[c % len(colours)]
             box = ax.boxplot(
-                column[np.isfinite(column)],
-                positions=[x],
+                [column[np.isfinite(column)] for column in columns],
+                positions=positions,
                 widths=width * 0.85,
                 patch_artist=True,
                 manage_ticks=False,
                 medianprops={"color": "black"},
             )
             for patch in box["boxes"]:
-                patch.set_facecolor(colours[c % len(colours)])
+                patch.set_facecolor(colour)
                 patch.set_alpha(0.6)
             # the runs themselves, so that a narrow box still shows its controller
-            ax.plot(np.full(column.shape, x), column, ".", ms=3, color=colours[c % len(colours)])
+            xs = np.concatenate(
+                [np.full(len(col), x) for x, col in zip(positions, columns, strict=True)]
+            )
+            ax.plot(xs, np.concatenate(columns), ".", ms=3, color=colour)
         ax.set_ylabel(f"{joints[j]}\n[{METRICS[metric][0].format(q=units[j])}]")
         if log:
             ax.set_yscale("log")
