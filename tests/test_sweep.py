@@ -375,13 +375,14 @@ def test_metric_help_names_every_metric(capsys):
 
 
 def test_ctrl_c_keeps_the_finished_rows_and_exits_130(tmp_path):
-    """SIGINT to the process group (Ctrl-C): exit code 130, one paragraph, rows kept."""
+    """SIGINT to the process group (Ctrl-C): exit code 130, one paragraph, rows kept
+    (the rows of the batches that finished: 5 batches of 4 runs)."""
     write_base(tmp_path, duration=0.6)
     sweep = write_sweep(tmp_path, {"grid": {"controller.lambda": list(range(4, 24))}})
     out = tmp_path / "out"
     proc = subprocess.Popen(
         [sys.executable, "-m", "voltage_asmc.cli", "sweep", str(sweep), "--out", str(out)]
-        + ["--jobs", "1"],
+        + ["--jobs", "1", "--batch-size", "4"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
