@@ -9,6 +9,7 @@ Every run is a 1 s SCARA run (configs/scara.yaml shortened, the pulse at 0.3 s).
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import voltage_asmc as va
@@ -194,21 +195,32 @@ def test_a_controller_without_a_batch_form_runs_once_per_run(custom, scara_confi
     assert str(runs[3].error) == str(serial_error.value)  # returned shape (2,), expected (3,)
 
 
-def test_runs_of_one_plant_model_share_one_aba_call(scara_config):
-    """Equal models side by side share a ModelPool (one abaInParallel); the batch puts
-    equal models next to each other whatever their order."""
-    heavy = setup_of(config("plant.mass_scale=1.2", scara_config=scara_config))
-    nominal = [setup_of(config(scara_config=scara_config)) for _ in range(2)]
-    plants = [nominal[0].plant, nominal[1].plant, heavy.plant]
-    x0 = np.stack([s.x0 for s in (*nominal, heavy)])
-    groups = BatchElectricRobot(plants, x0, 5e-4).groups
-    assert [(start, stop, pool is not None) for start, stop, pool in groups] == [
-        (0, 2, True),
-        (2, 3, False),
+def test_runs_of_different_plants_share_one_aba_call(scara_config):
+    """Every run is a branch of one Pinocchio model: its ABA is, bit for bit, that of its
+    own model alone (and so of abaInParallel), whatever the other runs' plants."""
+    cfgs = [
+        config("plant.mass_scale=1.2", scara_config=scara_config),
+        config(scara_config=scara_config),
+        config("plant.mass_scale=[0.8, 1.1, 1.0]", "motors.Jm=0.0003", scara_config=scara_config),
     ]
-    mixed_order = [nominal[0], heavy, setup_of(config(scara_config=scara_config))]
-    runs = run_batch(mixed_order)
-    for s, run in zip(mixed_order, runs, strict=True):
+    setups = [setup_of(c) for c in cfgs]
+    plant = BatchElectricRobot([s.plant for s in setups], np.stack([s.x0 for s in setups]), 5e-4)
+    assert plant.model.nv == 9 and plant.model.names[4] == "run1:joint1"
+    rng = np.random.default_rng(2)
+    q, v, tau = (rng.normal(0, 0.5, (3, 3)) for _ in range(3))
+    joint = pin.aba(
+        plant.model, plant.data, q.ravel(), v.ravel(), tau.ravel(), pin.Convention.WORLD
+    )
+    for b, s in enumerate(setups):
+        alone = pin.aba(s.plant.model, s.plant.data, q[b], v[b], tau[b], pin.Convention.WORLD)
+        np.testing.assert_array_equal(joint[3 * b : 3 * b + 3], alone)
+    pool = pin.ModelPool(setups[1].plant.model, 1)
+    a = np.zeros((3, 3), order="F")
+    pin.abaInParallel(
+        1, pool, np.asfortranarray(q.T), np.asfortranarray(v.T), np.asfortranarray(tau.T), a
+    )
+    np.testing.assert_array_equal(a[:, 1], joint[3:6])
+    for s, run in zip(setups, run_batch(setups), strict=True):
         t, signals, _ = serial_run(s.config)
         assert np.abs(run.signals["q"] - signals["q"]).max() <= 1e-12
 
