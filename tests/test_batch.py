@@ -16,7 +16,8 @@ import voltage_asmc as va
 from voltage_asmc.config.fields import PerJointNonNegative
 from voltage_asmc.controllers import REGISTRY, Controller, ControllerParams, Reference
 from voltage_asmc.errors import SimulationError
-from voltage_asmc.model.batch_plant import BatchElectricRobot
+from voltage_asmc.model import batch_aba
+from voltage_asmc.model.batch_aba import BatchABA, joint_model
 from voltage_asmc.sim import build
 from voltage_asmc.sim.batch import batchable, grid_key, run_batch
 from voltage_asmc.sim.run import run_setup
@@ -195,31 +196,24 @@ def test_a_controller_without_a_batch_form_runs_once_per_run(custom, scara_confi
     assert str(runs[3].error) == str(serial_error.value)  # returned shape (2,), expected (3,)
 
 
-def test_runs_of_different_plants_share_one_aba_call(scara_config):
-    """Every run is a branch of one Pinocchio model: its ABA is, bit for bit, that of its
-    own model alone (and so of abaInParallel), whatever the other runs' plants."""
-    cfgs = [
-        config("plant.mass_scale=1.2", scara_config=scara_config),
-        config(scara_config=scara_config),
-        config("plant.mass_scale=[0.8, 1.1, 1.0]", "motors.Jm=0.0003", scara_config=scara_config),
-    ]
-    setups = [setup_of(c) for c in cfgs]
-    plant = BatchElectricRobot([s.plant for s in setups], np.stack([s.x0 for s in setups]), 5e-4)
-    assert plant.model.nv == 9 and plant.model.names[4] == "run1:joint1"
+def test_aba_of_a_batch_is_each_runs_own_bit_for_bit(scara_config, monkeypatch):
+    """Runs of one model share an abaInParallel call, the others are the branches of one
+    joint model; either way a run's q_ddot is, bit for bit, pin.aba of its own model."""
+    monkeypatch.setattr(batch_aba, "JOINT_MAX", 2)
+    overrides = [["plant.mass_scale=1.2"], [], [], ["motors.Jm=0.0003"], ["plant.mass_scale=0.9"]]
+    overrides += [["plant.inertia_scale=[1, 1.2, 1]"]]
+    setups = [setup_of(config(*o, scara_config=scara_config)) for o in overrides]
+    aba = BatchABA([s.plant.model for s in setups])
+    assert aba.groups == [(0, 1, "joint"), (1, 3, "pool"), (3, 5, "joint"), (5, 6, "joint")]
     rng = np.random.default_rng(2)
-    q, v, tau = (rng.normal(0, 0.5, (3, 3)) for _ in range(3))
-    joint = pin.aba(
-        plant.model, plant.data, q.ravel(), v.ravel(), tau.ravel(), pin.Convention.WORLD
-    )
+    q, v, tau = (rng.normal(0, 0.5, (6, 3)) for _ in range(3))
+    a = np.zeros((6, 3))
+    BatchABA.solve(*aba.calls(q, v, tau, a))
     for b, s in enumerate(setups):
         alone = pin.aba(s.plant.model, s.plant.data, q[b], v[b], tau[b], pin.Convention.WORLD)
-        np.testing.assert_array_equal(joint[3 * b : 3 * b + 3], alone)
-    pool = pin.ModelPool(setups[1].plant.model, 1)
-    a = np.zeros((3, 3), order="F")
-    pin.abaInParallel(
-        1, pool, np.asfortranarray(q.T), np.asfortranarray(v.T), np.asfortranarray(tau.T), a
-    )
-    np.testing.assert_array_equal(a[:, 1], joint[3:6])
+        np.testing.assert_array_equal(a[b], alone)
+    joint = joint_model([s.plant.model for s in setups[3:5]])
+    assert joint.nv == 6 and joint.names[4] == "run1:joint1"
     for s, run in zip(setups, run_batch(setups), strict=True):
         t, signals, _ = serial_run(s.config)
         assert np.abs(run.signals["q"] - signals["q"]).max() <= 1e-12

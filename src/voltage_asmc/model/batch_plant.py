@@ -8,19 +8,17 @@ input: per joint,
 
 with c_v = -k_t / L, c_I = -R / L, u = (U - d) / L, k_t = Km / r, b = Bm / r^2 (plus
 viscous friction), eqs. (2)-(3): one broadcast product and one sum over the input axis
-per stage, then ABA for the q_ddot block, eq. (1), in one ``pin.aba`` call for every run:
-the B robots are the B branches of one Pinocchio model (:func:`joint_model`), each with
-its run's own inertias and armature, so that the runs may differ in their plant
-(``plant.mass_scale``, payload) and still cost one call, ~0.7 us per run and stage
-against ~1.3 us for a ``pin.aba`` call per run.
+per stage, then ABA for the q_ddot block, eq. (1), in a few Pinocchio calls for all the
+runs (:class:`~voltage_asmc.model.batch_aba.BatchABA`: ``pin.abaInParallel`` for runs
+of one model, one joint model for runs whose plants differ).
 
 Every operation is elementwise with one order for every row, so a run's numbers do
 not depend on the batch it is in (B = 1 included): + - * / are exact IEEE operations
-at any vector width, sums over an outer axis are accumulated in index order, and the
-branches of the joint model share no computation (ABA in the WORLD convention on the
-joint model gives, bit for bit, ``pin.aba`` of each run's model alone). The serial
-:class:`~voltage_asmc.model.integrators.SemiLinearRK4` computes the same RK4 with matrix
-products, so a batch run and its serial run agree to round-off (~1e-14), not bit for bit.
+at any vector width, sums over an outer axis are accumulated in index order, and ABA
+gives, whatever the grouping, ``pin.aba`` of the run's model in the WORLD convention.
+The serial :class:`~voltage_asmc.model.integrators.SemiLinearRK4` computes the same RK4
+with matrix products, so a batch run and its serial run agree to round-off (~1e-14),
+not bit for bit.
 """
 
 from __future__ import annotations
@@ -28,12 +26,10 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import pinocchio as pin
 
+from .batch_aba import BatchABA
 from .plant import ElectricRobot
 
-_WORLD = pin.Convention.WORLD
-_aba = pin.aba
 #: block indices of X and K
 Q, V, IA, ONE, TAU = 0, 1, 2, 3, 4
 
@@ -92,10 +88,8 @@ class BatchElectricRobot:
         self._sum = np.empty((3, B, n))
         self._W = np.empty((4, 1, 1, 1))
         self._fresh = False  # _acc_K holds q_ddot at the current X
-        #: every run's robot as one branch of one model, for one ABA call per stage
-        self.model = joint_model([p.model for p in plants])
-        self.data = self.model.createData()
-        self.models_changed()
+        self.aba = BatchABA([p.model for p in plants])
+        self._bind()
 
     # ---------------------------------------------------------------- views of the state
 
@@ -117,23 +111,20 @@ class BatchElectricRobot:
     # ---------------------------------------------------------------- models and input
 
     def models_changed(self) -> None:
-        """Take the runs' models into the joint model again after one changed in place
-        (a payload event): inertias and armature of every branch."""
-        n = self.n
-        for b, p in enumerate(self.plants):
-            for i in range(1, n + 1):  # appendModel re-expresses them: take the run's own
-                self.model.inertias[b * n + i] = p.model.inertias[i]
-        self.model.armature = np.concatenate([p.model.armature for p in self.plants])
-        # the arguments of each stage: from X into k1, from the stage state into k2..k4
+        """Group the runs for ABA again after a model changed in place (a payload event)."""
+        self.aba.regroup()
+        self._bind()
+
+    def _bind(self) -> None:
+        """The arguments of each stage: from X into k1, from the stage state into k2..k4,
+        and from X into the acceleration signal: (input blocks [q_dot, Ia, 1] of the
+        state, output blocks [q_dot, Ia_dot, tau] of the derivative, ABA calls)."""
         zs = [self.X, self._S, self._S, self._S]
         self._stages = [self._stage_args(Z, K) for Z, K in zip(zs, self._K, strict=True)]
         self._at_x = self._stage_args(self.X, self._acc_K)
 
     def _stage_args(self, Z: np.ndarray, K: np.ndarray) -> tuple:
-        """(input blocks [q_dot, Ia, 1] of Z, output blocks [q_dot, Ia_dot, tau] of K, and
-        the flat q, q_dot, tau, q_ddot of all runs for ABA) of a stage from Z into K."""
-        flat = [Z[Q].reshape(-1), Z[V].reshape(-1), K[TAU].reshape(-1), K[V].reshape(-1)]
-        return (Z[V : ONE + 1][None], K[0::2], *flat)
+        return (Z[V : ONE + 1][None], K[0::2], *self.aba.calls(Z[Q], Z[V], K[TAU], K[V]))
 
     def set_input(self, U: np.ndarray) -> None:
         """Hold the applied voltages U (B, n) [V]."""
@@ -191,28 +182,10 @@ class BatchElectricRobot:
             np.add.reduce(T4, axis=0, out=total)
             add(x3, total, out=x3)
 
-    def _stage(self, Z, P, q, v, tau, a, aba: bool = True) -> None:
+    def _stage(self, Z, P, pooled, joint, aba: bool = True) -> None:
         """One stage derivative: the linear blocks, then ABA (see the module)."""
         T = self._T
         np.multiply(self.C, Z, out=T)
         np.add.reduce(T, axis=1, out=P)  # (C0 z0 + C1 z1) + C2 z2, in that order
         if aba:
-            a[:] = _aba(self.model, self.data, q, v, tau, _WORLD)
-
-
-def joint_model(models: Sequence[pin.Model]) -> pin.Model:
-    """One Pinocchio model whose branches are ``models`` (run b's joints are joints
-    b n + 1 .. b n + n; names prefixed ``run<b>:``), appended pairwise."""
-    parts = []
-    for b, model in enumerate(models):
-        part = pin.Model(model)
-        for i in range(1, part.njoints):
-            part.names[i] = f"run{b}:{part.names[i]}"
-        for frame in part.frames:
-            frame.name = f"run{b}:{frame.name}"
-        parts.append(part)
-    while len(parts) > 1:
-        pairs = range(0, len(parts) - 1, 2)
-        joined = [pin.appendModel(parts[i], parts[i + 1], 0, pin.SE3.Identity()) for i in pairs]
-        parts = joined + ([parts[-1]] if len(parts) % 2 else [])
-    return parts[0]
+            BatchABA.solve(pooled, joint)
