@@ -14,9 +14,10 @@ this prints, as medians of ``--repeats`` runs (default 5) interleaved in one pro
   equations via ``plant.derivative``) written the way it is commonly done: scipy
   ``solve_ivp`` (RK45, rtol 1e-6, atol 1e-9) from each control sample to the next;
   ratio alternative / run, and how far its q is from the run's;
-* memory: peak traced memory of a run above the interpreter's baseline (tracemalloc,
-  in a fresh subprocess per measurement, started after the set-up), for the default
-  duration and 10x it, and a 600 s SCARA run with ``simulation.log_every``.
+* memory: peak RSS of ``voltage-asmc simulate --no-plots --no-html`` (a fresh process
+  per measurement, what the operating system sees) and the size of its folder, for the
+  default duration and 10x it, and a 600 s SCARA run (every sample, and with
+  ``simulation.log_every``).
 
 Timings are noisy on a shared machine: the medians and the same-process ratios are the
 figures to read; absolute seconds move with the load. ``--quick`` is a smoke run
@@ -33,6 +34,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -54,7 +56,8 @@ TARGETS = {
     "ur5 run/floor <= 2.5": ("ur5", "run_over_floor", 2.5, "max"),
     "scara alternative/run >= 5": ("scara", "alternative_over_run", 5.0, "min"),
     "ur5 alternative/run >= 5": ("ur5", "alternative_over_run", 5.0, "min"),
-    "long scara run peak < 200 MB": ("scara", "long_run_peak_mb", 200.0, "max"),
+    "600 s scara run peak RSS < 250 MiB": ("scara", "long_run_peak_mib", 250.0, "max"),
+    "600 s / 28 s peak RSS <= 1.5": ("scara", "long_over_default_rss", 1.5, "max"),
 }
 
 
@@ -140,45 +143,28 @@ def alternative_loop(setup) -> tuple[float, np.ndarray]:
 # ----------------------------------------------------------------------------- memory
 
 
-def memory_child(config: str, duration: float, log_every: int) -> None:
-    """(In a subprocess.) Peak traced memory of one run above the baseline, as JSON."""
-    import resource
-    import tracemalloc
-
-    cfg = va.load_config(
-        config, [f"simulation.duration={duration}", f"simulation.log_every={log_every}"]
-    )
-    setup = build(cfg)
-    rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    tracemalloc.start()
-    base = tracemalloc.get_traced_memory()[0]
-    result = va.simulate(setup)
-    peak = tracemalloc.get_traced_memory()[1] - base
-    tracemalloc.stop()
-    rss1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    log_bytes = result.t.nbytes + sum(a.nbytes for a in result.signals.values())
-    print(
-        json.dumps(
-            {
-                "peak_mb": peak / 1e6,
-                "max_rss_growth_mb": (rss1 - rss0) / 1e3,  # ru_maxrss is in KiB on Linux
-                "log_mb": log_bytes / 1e6,
-                "samples": len(result.t),
-            }
-        )
-    )
-
-
 def measure_memory(config: Path, duration: float, log_every: int = 1) -> dict:
+    """Peak RSS [MiB] of ``voltage-asmc simulate CONFIG --no-plots --no-html`` of this run,
+    a fresh process (interpreter, imports and all: what the operating system sees, as
+    ``/usr/bin/time -v`` reports it), and the size of the folder it writes [MB]."""
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"))
-    out = subprocess.run(
-        [sys.executable, __file__, "--memory-child", str(config), str(duration), str(log_every)],
-        check=True,
-        capture_output=True,
-        text=True,
-        env=env,
-    )
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "run"
+        sets = [f"simulation.duration={duration}", f"simulation.log_every={log_every}"]
+        cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", str(config)]
+        cmd += ["--no-plots", "--no-html", "--out", str(out)]
+        cmd += [arg for s in sets for arg in ("--set", s)]
+        proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _, status, usage = os.wait4(proc.pid, 0)  # this child's own resource usage
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        if proc.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed: {proc.stderr.read().decode()}")
+        size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
+    return {
+        "peak_rss_mib": usage.ru_maxrss / 1024,  # ru_maxrss is in KiB on Linux
+        "folder_mb": size / 1e6,
+        "samples": int(duration / 1e-3 / log_every) + 1,
+    }
 
 
 # ------------------------------------------------------------------------------- main
@@ -241,12 +227,7 @@ def main(argv: list[str] | None = None) -> None:
         "--quick", action="store_true", help="smoke run: 1 s runs, 2 repeats, 20 s long run"
     )
     ap.add_argument("--json", type=Path, help="also write the figures to this file")
-    ap.add_argument("--memory-child", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    if args.memory_child:
-        config, duration, every = args.memory_child
-        memory_child(config, float(duration), int(every))
-        return
 
     repeats = 2 if args.quick else args.repeats
     duration = 1.0 if args.quick else None
@@ -270,9 +251,9 @@ def main(argv: list[str] | None = None) -> None:
                 row["memory"][f"{long_duration:g}s_log_every_{every}"] = measure_memory(
                     path, long_duration, every
                 )
-            row["long_run_peak_mb"] = row["memory"][f"{long_duration:g}s_log_every_{long_every}"][
-                "peak_mb"
-            ]
+            long_rss = row["memory"][f"{long_duration:g}s_log_every_1"]["peak_rss_mib"]
+            row["long_run_peak_mib"] = long_rss
+            row["long_over_default_rss"] = long_rss / row["memory"][f"{T:g}s"]["peak_rss_mib"]
         rows[name] = row
     report["load_avg_end"] = os.getloadavg()
     report["configs"] = rows
@@ -317,8 +298,9 @@ def print_table(report: dict, long_duration: float, long_every: int) -> None:
     for n in names:
         for key, mem in rows[n]["memory"].items():
             print(
-                f"| peak memory {n} {key} [MB]".ljust(width + 2)
-                + f"| {mem['peak_mb']:>8.1f} (log {mem['log_mb']:.1f}, {mem['samples']} samples)"
+                f"| peak RSS {n} {key} [MiB]".ljust(width + 2)
+                + f"| {mem['peak_rss_mib']:>8.1f} (folder {mem['folder_mb']:.1f} MB, "
+                f"{mem['samples']} samples)"
             )
     print()
     for label, t in report["targets"].items():

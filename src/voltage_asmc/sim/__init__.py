@@ -7,6 +7,8 @@ sampled loop, ``simulate``.
 * :mod:`.loop`: :func:`run_loop`, the sampled loop, and its parts;
 * :mod:`.log`: the loop's preallocated log;
 * :mod:`.run`: :func:`simulate` (loop + metrics -> :class:`~voltage_asmc.results.Result`);
+* :mod:`.batch`: many closed loops advanced together (:mod:`.batch_control`,
+  :mod:`.batch_inputs`, :mod:`.batch_log`), the studies' engine;
 * :mod:`.replay`: a saved result folder's animation again, without simulating.
 """
 

@@ -1,22 +1,26 @@
-"""The run engine of every study: many runs of plain config data, serially, on
-joblib processes or on a Dask cluster.
+"""The run engine of every study: many runs of plain config data, in batches, serially,
+on joblib processes or on a Dask cluster.
 
 A :class:`Task` is one run (it is pickled): the config data, the dotted values
 to apply to it (:func:`run_data`) and what to hand back (``returns``: the metric
 columns, or also the whole :class:`Result`). A task may also carry a validated
 :class:`Config` instead of data (run as it is, e.g. ``compare``'s per-controller
 configs).
-:func:`run_one` executes a task in whatever process it lands in and never raises
-for a failing run: the failure becomes a :class:`RunRecord` with status
-``failed`` and its reason, and the study goes on. :func:`run_tasks` runs a list:
+:func:`run_one` executes a task alone in whatever process it lands in and never
+raises for a failing run: the failure becomes a :class:`RunRecord` with status
+``failed`` and its reason, and the study goes on. :func:`run_tasks` runs a list, in
+batches of runs advanced together (:mod:`.batch_runs`; ``batch_size=1``: each task
+by :func:`run_one`):
 
 * ``jobs=1``: here, in task order (the only path with per-sample progress);
-* ``jobs>1``: joblib (loky) worker processes, records as the runs finish;
-* a Dask ``client`` (:func:`cluster`): the tasks on a distributed cluster.
+* ``jobs>1``: joblib (loky) worker processes, records as the batches finish;
+* a Dask ``client`` (:func:`cluster`): the batches on a distributed cluster.
 
 A worker builds the robot itself and keeps it per process and URDF version
 (:func:`cached_robot`); no Pinocchio object crosses a process boundary. The same
-task gives the same record on every path (the wall time aside).
+task gives the same record on every path and for every batch size (the wall time
+aside); with ``batch_size=1`` the record of :func:`run_one`, which agrees with it to
+round-off (~1e-13 relative in the metrics).
 """
 
 from __future__ import annotations
