@@ -20,3 +20,13 @@ def scara_config() -> Path:
 @pytest.fixture(scope="session")
 def ur5_config() -> Path:
     return ROOT / "configs" / "ur5.yaml"
+
+
+@pytest.fixture(scope="session")
+def panda_config() -> Path:
+    return ROOT / "configs" / "panda.yaml"
+
+
+@pytest.fixture(scope="session")
+def scara_urdf() -> Path:
+    return ROOT / "urdf" / "scara.urdf"
