@@ -21,11 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-URDF = Path(__file__).resolve().parents[1] / "urdf" / "scara.urdf"
 G0 = 9.81  # Pinocchio's default gravity [m/s^2]
 
 
-def urdf_params(urdf: Path = URDF) -> dict[str, float]:
+def urdf_params(urdf: Path) -> dict[str, float]:
     """Masses m_i, COM x offsets c_i, izz_i of link1..3 and lengths a1, a2 (xml.etree)."""
     root = ET.parse(urdf).getroot()
     links = {link.get("name"): link for link in root.findall("link")}

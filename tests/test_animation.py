@@ -32,7 +32,6 @@ from voltage_asmc.results.animation import (
     write_animation,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = Path("/usr/bin/chromium")
 # Flags measured in tech-notes: WebGL renders only with swiftshader allowed.
 CHROMIUM_ARGS = [
@@ -51,8 +50,8 @@ FPS = 10
 # Short runs: 2 s of the SCARA (the default reference moves 0.06 rad/m in 2 s)
 # and of the UR5 with a 4 s reference period so that it visibly moves.
 RUNS = {
-    "scara": ("configs/scara.yaml", ["simulation.duration=2"]),
-    "ur5": ("configs/ur5.yaml", ["simulation.duration=2", "trajectory.period=4"]),
+    "scara": ["simulation.duration=2"],
+    "ur5": ["simulation.duration=2", "trajectory.period=4"],
 }
 
 
@@ -71,10 +70,11 @@ def _children() -> list[int]:
 
 
 @pytest.fixture(scope="module")
-def runs():
+def runs(scara_config, ur5_config):
+    configs = {"scara": scara_config, "ur5": ur5_config}
     out = {}
-    for name, (cfg, overrides) in RUNS.items():
-        config = va.load_config(ROOT / cfg, overrides)
+    for name, overrides in RUNS.items():
+        config = va.load_config(configs[name], overrides)
         setup = va.build(config)
         out[name] = (va.simulate(setup), setup.robot)
     return out
@@ -143,10 +143,10 @@ def test_page_is_self_contained(pages):
     assert types[-1] == "set_animation" and types.count("set_animation") == 1
 
 
-def test_locked_joints_are_drawn_at_their_locked_values():
+def test_locked_joints_are_drawn_at_their_locked_values(panda_config):
     """Panda with the fingers locked at 0.02 m: each finger's visual sits where the
     full model (fingers at 0.02 m) puts it, for the same arm configuration."""
-    cfg = va.load_config(ROOT / "configs/panda.yaml")
+    cfg = va.load_config(panda_config)
     robot = va.Robot.from_config(cfg)
     reduced = visual_model(robot)
     full_geom = pin.buildGeomFromUrdf(
@@ -333,7 +333,7 @@ def test_check_fails_on_a_page_without_the_robot(browser, pages, tmp_path):
         check_page(browser, empty.as_uri())
 
 
-def test_interrupted_export_leaves_nothing(tmp_path, monkeypatch):
+def test_interrupted_export_leaves_nothing(tmp_path, monkeypatch, scara_config):
     """Ctrl-C while the page is being built: simulate writes no result folder
     (all files go to a temporary folder first) and no process is left."""
     import voltage_asmc.results.animation as animation
@@ -344,7 +344,7 @@ def test_interrupted_export_leaves_nothing(tmp_path, monkeypatch):
 
     monkeypatch.setattr(animation, "build_scene", interrupted)
     before = set(_children())
-    args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.1"]
+    args = ["simulate", str(scara_config), "--set", "simulation.duration=0.1"]
     # (the exit code is not checked here: cli.main drops the 130 that typer returns)
     main([*args, "--out", str(tmp_path / "run"), "--no-plots"])
     assert list(tmp_path.iterdir()) == []

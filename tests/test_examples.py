@@ -5,11 +5,9 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = {
     "paper_figures.py": [
         "asmc/figures/errors.png",
@@ -25,16 +23,16 @@ EXAMPLES = {
 }
 
 
-def test_every_example_is_tested():
-    assert sorted(p.name for p in (ROOT / "examples").glob("*.py")) == sorted(EXAMPLES)
+def test_every_example_is_tested(root):
+    assert sorted(p.name for p in (root / "examples").glob("*.py")) == sorted(EXAMPLES)
 
 
 @pytest.mark.parametrize("script", list(EXAMPLES))
-def test_example_runs_quick(script, tmp_path):
+def test_example_runs_quick(script, tmp_path, root):
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
+    env["PYTHONPATH"] = os.pathsep.join([str(root / "src"), env.get("PYTHONPATH", "")])
     done = subprocess.run(
-        [sys.executable, str(ROOT / "examples" / script), "--quick", "--out", str(tmp_path)],
+        [sys.executable, str(root / "examples" / script), "--quick", "--out", str(tmp_path)],
         capture_output=True,
         text=True,
         env=env,

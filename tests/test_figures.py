@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -21,7 +19,6 @@ from voltage_asmc.results.figures import (
     write_figures,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
 # 1.5 s of the paper's SCARA with the disturbance pulse moved into the run.
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
 MAGIC = {"png": b"\x89PNG", "svg": b"<?xml", "pdf": b"%PDF"}
@@ -53,13 +50,13 @@ ASMC_FIGURES = [
 
 
 @pytest.fixture(scope="module")
-def scara():
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", SHORT))
+def scara(scara_config):
+    return va.simulate(va.load_config(scara_config, SHORT))
 
 
 @pytest.fixture(scope="module")
-def scara_slow():
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", [*SHORT, "controller.lambda=5"]))
+def scara_slow(scara_config):
+    return va.simulate(va.load_config(scara_config, [*SHORT, "controller.lambda=5"]))
 
 
 # ------------------------------------------------------------------ one run
@@ -185,9 +182,9 @@ class _PIForFigures(Controller):
         return self._log
 
 
-def test_other_controller_gets_its_own_states():
+def test_other_controller_gets_its_own_states(scara_config):
     cfg = va.load_config(
-        ROOT / "configs/scara.yaml",
+        scara_config,
         ["simulation.duration=0.3", "controller={type: test_pi_figures}"],
     )
     result = va.simulate(cfg)
@@ -239,9 +236,9 @@ def test_disturbance_window_brackets_the_pulse(scara):
     assert (t0, t1) == pytest.approx((0.25, 1.5))  # pulse 0.5 <= t < 1.0, pad 0.25
 
 
-def test_no_disturbance_no_zoom():
+def test_no_disturbance_no_zoom(scara_config):
     quiet = va.simulate(
-        va.load_config(ROOT / "configs/scara.yaml", ["simulation.duration=0.3", "disturbance=none"])
+        va.load_config(scara_config, ["simulation.duration=0.3", "disturbance=none"])
     )
     assert disturbance_window(quiet) is None
     assert list(overlay_figures({"a": quiet, "b": quiet})) == ["compare_errors", "compare_voltages"]
@@ -257,8 +254,8 @@ def test_compare_figures_writes_files(scara, scara_slow, tmp_path):
     assert all(p.stat().st_size > 5000 for p in paths.values())
 
 
-def test_compare_refuses_different_robots(scara):
-    ur5 = va.simulate(va.load_config(ROOT / "configs/ur5.yaml", ["simulation.duration=0.05"]))
+def test_compare_refuses_different_robots(scara, ur5_config):
+    ur5 = va.simulate(va.load_config(ur5_config, ["simulation.duration=0.05"]))
     with pytest.raises(ValueError, match="joints"):
         overlay_figures({"scara": scara, "ur5": ur5})
 
@@ -266,10 +263,10 @@ def test_compare_refuses_different_robots(scara):
 # ------------------------------------------------------------------ simulate writes them
 
 
-def test_simulate_command_writes_figures_and_animation(tmp_path):
+def test_simulate_command_writes_figures_and_animation(tmp_path, scara_config):
     from voltage_asmc.cli import main
 
-    args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.5"]
+    args = ["simulate", str(scara_config), "--set", "simulation.duration=0.5"]
     assert main([*args, "--out", str(tmp_path / "a"), "--fps", "4", "--format", "svg"]) == 0
     figs = sorted(p.name for p in (tmp_path / "a" / "figures").iterdir())
     assert figs == sorted(f"{n}.svg" for n in ASMC_FIGURES)

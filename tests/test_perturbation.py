@@ -51,11 +51,11 @@ CASES = [
 
 
 @pytest.mark.parametrize(("mass", "inertia"), CASES)
-def test_plant_inertia_matches_scaled_analytic_D(mass, inertia, scara_config):
+def test_plant_inertia_matches_scaled_analytic_D(mass, inertia, scara_config, scara_urdf):
     """D(q) of the plant = analytic D(q) with scaled masses and izz, + diag(Jm/r^2)."""
     cfg = load_config(scara_config, {"plant.mass_scale": mass, "plant.inertia_scale": inertia})
     setup = build(cfg)
-    p = urdf_params()
+    p = urdf_params(scara_urdf)
     armature = np.full(3, 0.0002 / 0.01**2)
     rng = np.random.default_rng(7)
     for _ in range(5):
@@ -145,12 +145,12 @@ PAYLOADS = [
 
 @pytest.mark.parametrize(("link", "mass", "com", "inertia"), PAYLOADS)
 def test_payload_D_is_the_analytic_scara_with_the_added_body(
-    link, mass, com, inertia, scara_config
+    link, mass, com, inertia, scara_config, scara_urdf
 ):
     payload = {"link": link, "mass": mass, "time": 1.0, "com": com, "inertia": inertia}
     setup = build(load_config(scara_config, {"plant.payload": payload}))
     model = setup.plant.model
-    p = urdf_params()
+    p = urdf_params(scara_urdf)
     (event,) = setup.events
     assert event.time == 1.0
     rng = np.random.default_rng(2)

@@ -72,9 +72,15 @@ def plant(robot) -> ElectricRobot:
 
 
 @pytest.fixture(scope="module")
-def D_of(scara_urdf):
+def scara_params(scara_urdf) -> dict[str, float]:
+    """Masses, COM offsets, izz and lengths of the SCARA's links, read from its URDF."""
+    return urdf_params(scara_urdf)
+
+
+@pytest.fixture(scope="module")
+def D_of(scara_params):
     """Analytic SCARA D(q) (tests/scara_model.py) from the URDF's own inertials."""
-    p = urdf_params(scara_urdf)
+    p = scara_params
 
     def D(q):
         return analytic_D(p, q)
@@ -291,9 +297,9 @@ def one_joint(scara_urdf):
     return make
 
 
-def closed_form(plant: ElectricRobot, b_v, tau_c, x0, t):
-    """x(t) of the single joint while q_dot > 0 (matrix exponential of [A b; 0 0])."""
-    p = urdf_params()
+def closed_form(p: dict[str, float], b_v, tau_c, x0, t):
+    """x(t) of the single joint while q_dot > 0 (matrix exponential of [A b; 0 0]);
+    p: the SCARA's link parameters (scara_model.urdf_params)."""
     J = analytic_D(p, np.zeros(3))[0, 0] + 0.0002 / 0.01**2  # q2 = 0: alpha + 2 beta
     kt, R, L = 0.26 / 0.01, 1.26, 0.001
     damping = 0.001 / 0.01**2 + b_v
@@ -317,7 +323,7 @@ def integrate(plant, x0, h, steps, every):
 
 
 @pytest.mark.parametrize(("b_v", "tau_c"), [(0.0, 0.0), (2.0, 0.0), (0.0, 4.0), (1.0, 6.0)])
-def test_single_joint_with_friction_matches_the_closed_form(b_v, tau_c, one_joint):
+def test_single_joint_with_friction_matches_the_closed_form(b_v, tau_c, one_joint, scara_params):
     """Before the stop (q_dot > 0) the run is the closed form up to RK4's O(h^4) error:
     below 1e-5 of each signal's range at h = 0.1 ms, and 16x smaller at h / 2."""
     plant = one_joint(b_v, tau_c)
@@ -328,7 +334,7 @@ def test_single_joint_with_friction_matches_the_closed_form(b_v, tau_c, one_join
         st, xs = integrate(plant, x0, h, int(round(0.1 / h)), every)
         assert isinstance(st, RK4 if tau_c else SemiLinearRK4)
         t = np.arange(len(xs)) * h * every
-        ref = closed_form(plant, b_v, tau_c, x0, t)
+        ref = closed_form(scara_params, b_v, tau_c, x0, t)
         moving = ref[:, 1] > 0.05  # before the stop, where sign(q_dot) = 1
         assert moving.sum() > 20
         scale = np.abs(ref[moving]).max(axis=0)
@@ -337,7 +343,9 @@ def test_single_joint_with_friction_matches_the_closed_form(b_v, tau_c, one_join
     assert 12.0 <= errors[0] / errors[1] <= 20.0  # fourth order: 2^4 = 16
 
 
-def test_coulomb_exact_sign_stops_the_joint_at_the_closed_form_time_and_holds_it(one_joint):
+def test_coulomb_exact_sign_stops_the_joint_at_the_closed_form_time_and_holds_it(
+    one_joint, scara_params
+):
     """Exact sign: q_dot reaches 0 when the closed form does, then stays within one step's
     Coulomb impulse tau_c h / J of zero (the sign switches every step: stick)."""
     tau_c = 6.0
@@ -346,7 +354,7 @@ def test_coulomb_exact_sign_stops_the_joint_at_the_closed_form_time_and_holds_it
     h = 1e-4
     _, xs = integrate(plant, x0, h, 4000, 1)
     t = np.arange(len(xs)) * h
-    ref = closed_form(plant, 0.0, tau_c, x0, t)
+    ref = closed_form(scara_params, 0.0, tau_c, x0, t)
     stop_ref = t[np.argmax(ref[:, 1] <= 0)]
     stop_sim = t[np.argmax(xs[:, 1] <= 0)]
     assert abs(stop_sim - stop_ref) <= h

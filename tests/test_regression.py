@@ -10,14 +10,11 @@ re-pin them in the same commit and say why.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import voltage_asmc as va
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 RTOL = 1e-9
 
 PINNED = {
@@ -44,8 +41,8 @@ PINNED_P_HAT_END = [
 
 
 @pytest.fixture(scope="module")
-def scara_result():
-    return va.simulate(va.load_config(CONFIG))
+def scara_result(scara_config):
+    return va.simulate(va.load_config(scara_config))
 
 
 @pytest.mark.parametrize("name", sorted(PINNED))

@@ -22,8 +22,6 @@ G = dV/dq = [0, 0, -m3 g]: the holding force of joint 3 is negative.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -38,24 +36,18 @@ from scara_model import (
 )
 from voltage_asmc.model.robot import Robot
 
-ROOT = Path(__file__).parents[1]
 N_STATES = 10
 
 
 @pytest.fixture(scope="module")
-def urdf_path() -> Path:
-    return ROOT / "urdf" / "scara.urdf"
+def robot(scara_urdf) -> Robot:
+    return Robot(scara_urdf)
 
 
 @pytest.fixture(scope="module")
-def robot(urdf_path) -> Robot:
-    return Robot(urdf_path)
-
-
-@pytest.fixture(scope="module")
-def params(urdf_path) -> dict[str, float]:
+def params(scara_urdf) -> dict[str, float]:
     """Masses, COM offsets, izz and lengths read from the URDF with xml.etree."""
-    return urdf_params(urdf_path)
+    return urdf_params(scara_urdf)
 
 
 def test_urdf_numbers_are_the_papers(params):
@@ -171,10 +163,10 @@ def test_missing_urdf_raises_robot_error(tmp_path):
     assert info.value.field == "robot.urdf"
 
 
-def test_unknown_joint_lists_available(urdf_path):
+def test_unknown_joint_lists_available(scara_urdf):
     """An unknown joint name in joints=[...] raises RobotError listing the real joints."""
     with pytest.raises(voltage_asmc.RobotError) as info:
-        Robot(urdf_path, joints=["joint1", "elbow"])
+        Robot(scara_urdf, joints=["joint1", "elbow"])
     msg = str(info.value)
     assert "elbow" in msg
     for name in ("joint1", "joint2", "joint3"):
@@ -186,8 +178,8 @@ Q3_LOCKED = 0.3
 
 
 @pytest.fixture(scope="module")
-def reduced(urdf_path) -> Robot:
-    return Robot(urdf_path, joints=["joint1", "joint2"], locked={"joint3": Q3_LOCKED})
+def reduced(scara_urdf) -> Robot:
+    return Robot(scara_urdf, joints=["joint1", "joint2"], locked={"joint3": Q3_LOCKED})
 
 
 @pytest.mark.parametrize("seed", SEEDS[:3])

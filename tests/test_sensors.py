@@ -19,8 +19,6 @@ Bounds checked:
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -34,7 +32,6 @@ from voltage_asmc.signals.sensors import (
     quantise,
 )
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 SCARA_TYPES = ["revolute", "revolute", "prismatic"]
 
 
@@ -192,14 +189,14 @@ def test_levant_is_exact_on_a_ramp_after_convergence():
 # ------------------------------------------------------------------ in the loop
 
 
-def test_default_sensors_are_ideal_and_not_logged():
-    cfg = va.load_config(CONFIG)
+def test_default_sensors_are_ideal_and_not_logged(scara_config):
+    cfg = va.load_config(scara_config)
     assert va.build(cfg).sensors is None
-    res = va.simulate(va.load_config(CONFIG, ["simulation.duration=0.05"]))
+    res = va.simulate(va.load_config(scara_config, ["simulation.duration=0.05"]))
     assert "q_meas" not in res.signals
 
 
-def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
+def test_controller_sees_the_measurements_and_metrics_use_the_true_q(scara_config):
     over = {
         "simulation.duration": 0.3,
         "sensors.counts_per_rev": 2000,
@@ -208,8 +205,8 @@ def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
         "sensors.velocity": "filtered",
         "sensors.seed": 4,
     }
-    res = va.simulate(va.load_config(CONFIG, over))
-    again = va.simulate(va.load_config(CONFIG, over))
+    res = va.simulate(va.load_config(scara_config, over))
+    again = va.simulate(va.load_config(scara_config, over))
     np.testing.assert_array_equal(res["q"], again["q"])  # seeded: the same run
     qm, q = res["q_meas"], res["q"]
     count = np.array([2 * np.pi / 2000, 2 * np.pi / 2000, 1e-4])
@@ -226,9 +223,9 @@ def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
     assert res.units["q_dot_meas"] == ["rad/s", "rad/s", "m/s"]
 
 
-def test_levant_needs_its_lipschitz_constant():
+def test_levant_needs_its_lipschitz_constant(scara_config):
     with pytest.raises(ConfigError, match="levant_L"):
-        va.load_config(CONFIG, ["sensors.velocity=levant"])
+        va.load_config(scara_config, ["sensors.velocity=levant"])
     with pytest.raises(ConfigError) as info:
-        va.load_config(CONFIG, ["sensors.velocity=false"])
+        va.load_config(scara_config, ["sensors.velocity=false"])
     assert "sensors.velocity" in info.value.field
