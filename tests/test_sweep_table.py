@@ -69,3 +69,41 @@ def test_a_row_must_fill_the_header(tmp_path):
     with pytest.raises(ValueError, match="5 values for 6 columns"):
         table.append(row(0)[:5])
     table.close()
+
+
+def test_each_row_is_in_the_file_when_append_returns(tmp_path):
+    path = tmp_path / "sweep.csv"
+    table = SweepTable.open(path, HEADER, resume=False)
+    for i in range(3):
+        table.append(row(i))
+        assert path.read_text() == "".join(csv_line(r) for r in [HEADER, *map(row, range(i + 1))])
+    table.close()
+
+
+def test_the_first_row_of_a_run_id_wins_and_the_file_stays_readable(tmp_path):
+    """A run recorded twice (resume after a kill between the append and the next run):
+    the first row counts. The sorted rewrite keeps the file readable to others."""
+    path = tmp_path / "sweep.csv"
+    path.write_text(csv_line(HEADER) + csv_line(row(1)) + csv_line(row(1, "later")))
+    table = SweepTable.open(path, HEADER, resume=True)
+    table.append(row(0))
+    table.append(row(0, "again"))
+    rows = table.finish()
+    assert [(r["run_id"], r["error"]) for r in rows] == [("0", ""), ("1", "")]
+    assert path.read_text() == "".join(csv_line(r) for r in [HEADER, row(0), row(1)])
+    assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_an_empty_file_is_a_fresh_start(tmp_path):
+    path = tmp_path / "sweep.csv"
+    path.touch()
+    SweepTable.open(path, HEADER, resume=False).close()
+    assert path.read_text() == csv_line(HEADER)
+
+
+def test_a_row_without_a_run_id_is_damaged(tmp_path):
+    path = tmp_path / "sweep.csv"
+    path.write_text(csv_line(HEADER) + csv_line(["x", *row(0)[1:]]))
+    with pytest.raises(ConfigError, match="line 2 is damaged") as info:
+        SweepTable.open(path, HEADER, resume=True)
+    assert info.value.file == path
