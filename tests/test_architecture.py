@@ -71,17 +71,12 @@ def module_names(package_dir: Path) -> dict[str, Path]:
     return out
 
 
-def _targets(node: ast.Import | ast.ImportFrom, name: str, is_package: bool, modules) -> set:
-    """The package's modules that one import statement of module ``name`` imports."""
+def _targets(node: ast.Import | ast.ImportFrom, name: str, is_package: bool, known) -> set:
+    """The package's modules that one import statement of module ``name`` imports
+    (``known``: the package's modules and packages, namespace packages included)."""
     root = name.split(".")[0]
-
-    def known(dotted: str) -> str:  # the longest prefix that is a module of the tree
-        while dotted not in modules and "." in dotted:
-            dotted = dotted.rpartition(".")[0]
-        return dotted
-
     if isinstance(node, ast.Import):
-        return {known(a.name) for a in node.names if a.name.split(".")[0] == root}
+        return {a.name for a in node.names if a.name.split(".")[0] == root}
     if node.level:
         base = name if is_package else name.rpartition(".")[0]
         for _ in range(node.level - 1):
@@ -91,14 +86,13 @@ def _targets(node: ast.Import | ast.ImportFrom, name: str, is_package: bool, mod
         base = node.module
     else:
         return set()  # another distribution
-    return {
-        f"{base}.{a.name}" if f"{base}.{a.name}" in modules else known(base) for a in node.names
-    }
+    return {f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names}
 
 
 def import_edges(package_dir: Path) -> list[Edge]:
     """Every import, by every module of the package, of a module of the same package."""
     modules = module_names(package_dir)
+    known = {".".join(m.split(".")[:i]) for m in modules for i in range(1, m.count(".") + 2)}
     edges = []
     for name, path in modules.items():
         tree = ast.parse(path.read_text(), filename=str(path))
@@ -106,7 +100,7 @@ def import_edges(package_dir: Path) -> list[Edge]:
         for node in ast.walk(tree):
             if isinstance(node, (ast.Import, ast.ImportFrom)):
                 where = f"{path.relative_to(package_dir.parent)}:{node.lineno}"
-                for target in sorted(_targets(node, name, is_package, modules)):
+                for target in sorted(_targets(node, name, is_package, known)):
                     if target != name:
                         edges.append(Edge(name, target, where))
     return edges
@@ -191,15 +185,19 @@ def test_every_module_is_in_a_layer(root, package_edges):
 # ------------------------------------------------------------------ the checker itself
 
 
-def write_tree(tmp_path: Path, files: dict[str, str]) -> Path:
-    """A package voltage_asmc under tmp_path with the given files (path -> source)."""
+def write_tree(tmp_path: Path, files: dict[str, str], namespace: tuple[str, ...] = ()) -> Path:
+    """A package voltage_asmc under tmp_path with the given files (path -> source); every
+    folder gets an empty ``__init__.py`` unless it is given or in ``namespace``."""
     pkg = tmp_path / "voltage_asmc"
     for rel, source in files.items():
         path = pkg / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(source)
-        for parent in path.relative_to(pkg).parents:
-            (pkg / parent / "__init__.py").touch()
+    for rel in files:
+        for parent in Path(rel).parents:
+            init = pkg / parent / "__init__.py"
+            if str(parent) not in namespace and not init.exists():
+                init.touch()
     return pkg
 
 
@@ -247,6 +245,30 @@ def test_imports_are_resolved_to_modules(tmp_path):
     }
     assert expected <= edges
     assert not any("numpy" in b or "importlib" in b for _, b in edges)
+
+
+def test_namespace_packages_and_missing_modules_keep_their_names(tmp_path):
+    """results/ without ``__init__.py`` (a namespace package): its modules are found; an
+    import of a module that is not there keeps its own name (and layer)."""
+    tree = {
+        **CLEAN,
+        "results/result.py": "from .signals import SIGNALS\nfrom .missing import x\n",
+        "results/signals.py": "SIGNALS = {}\n",
+        "sim/simulator.py": "from ..results import result\nfrom ..results.gone import y\n",
+    }
+    del tree["results/figures.py"]
+    edges = import_edges(write_tree(tmp_path, tree, namespace=("results",)))
+    assert not (tmp_path / "voltage_asmc" / "results" / "__init__.py").exists()
+    va = "voltage_asmc"
+    found = {(e.importer, e.imported) for e in edges}
+    assert {
+        (f"{va}.results.result", f"{va}.results.signals"),
+        (f"{va}.results.result", f"{va}.results.missing"),
+        (f"{va}.sim.simulator", f"{va}.results.result"),
+        (f"{va}.sim.simulator", f"{va}.results.gone"),
+    } <= found
+    assert not any(b == va for _, b in found)  # never the top package by mistake
+    assert layer_violations(edges) == []
 
 
 def test_a_cycle_is_found_and_named(tmp_path):
