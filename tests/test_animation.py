@@ -294,6 +294,7 @@ def browser():
         context.close()
 
 
+@pytest.mark.browser
 @pytest.mark.parametrize("name", list(RUNS))
 def test_robot_is_drawn_and_moves_in_chromium(browser, pages, name):
     found = check_page(browser, pages[name].as_uri())
@@ -301,6 +302,7 @@ def test_robot_is_drawn_and_moves_in_chromium(browser, pages, name):
     assert found["meshes"] >= 3
 
 
+@pytest.mark.browser
 def test_check_fails_on_a_blank_page(browser, tmp_path):
     blank = tmp_path / "blank.html"
     blank.write_text("<!DOCTYPE html><html><body></body></html>")
@@ -308,6 +310,7 @@ def test_check_fails_on_a_blank_page(browser, tmp_path):
         check_page(browser, blank.as_uri(), timeout_ms=2000)
 
 
+@pytest.mark.browser
 def test_check_fails_on_a_broken_page(browser, pages, tmp_path):
     html = pages["scara"].read_text()
     payload = re.search(r'id="scene-data"[^>]*>([^<]*)<', html).group(1)
@@ -318,6 +321,7 @@ def test_check_fails_on_a_broken_page(browser, pages, tmp_path):
         check_page(browser, broken.as_uri(), timeout_ms=10_000)
 
 
+@pytest.mark.browser
 def test_check_fails_on_a_page_without_the_robot(browser, pages, tmp_path):
     html = pages["scara"].read_text()
     empty = tmp_path / "no_robot.html"

@@ -27,6 +27,7 @@ def test_every_example_is_tested(root):
     assert sorted(p.name for p in (root / "examples").glob("*.py")) == sorted(EXAMPLES)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", list(EXAMPLES))
 def test_example_runs_quick(script, tmp_path, root):
     env = dict(os.environ)

@@ -116,6 +116,7 @@ def test_asmc_run_has_the_papers_figures(scara):
     assert [ax.get_ylabel() for ax in states] == [r"$s$ [rad/s, m/s]", r"$\hat Y$ [V]"]
 
 
+@pytest.mark.slow
 def test_write_figures_writes_every_file(scara, tmp_path):
     paths = write_figures(scara, tmp_path / "figures")
     assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == sorted(
@@ -263,6 +264,7 @@ def test_compare_refuses_different_robots(scara, ur5_config):
 # ------------------------------------------------------------------ simulate writes them
 
 
+@pytest.mark.slow
 def test_simulate_command_writes_figures_and_animation(tmp_path, scara_config):
     from voltage_asmc.cli import main
 

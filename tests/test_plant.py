@@ -343,6 +343,7 @@ def test_single_joint_with_friction_matches_the_closed_form(b_v, tau_c, one_join
     assert 12.0 <= errors[0] / errors[1] <= 20.0  # fourth order: 2^4 = 16
 
 
+@pytest.mark.slow
 def test_coulomb_exact_sign_stops_the_joint_at_the_closed_form_time_and_holds_it(
     one_joint, scara_params
 ):

@@ -153,7 +153,7 @@ def levant_error(Ts, L_factor=1.0, eps=0.0, substeps=1, seed=0):
     return np.abs(err[t > 4.0]).max(), L
 
 
-@pytest.mark.parametrize("Ts", [4e-3, 1e-3, 2.5e-4])
+@pytest.mark.parametrize("Ts", [4e-3, 1e-3, pytest.param(2.5e-4, marks=pytest.mark.slow)])
 def test_levant_accuracy_is_order_L_Ts_without_noise(Ts):
     err, L = levant_error(Ts)
     assert err <= 3.0 * L * Ts
@@ -161,6 +161,7 @@ def test_levant_accuracy_is_order_L_Ts_without_noise(Ts):
     assert 3.0 <= err / err4 <= 5.0  # first order in Ts
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("substeps", [4, 10])
 def test_levant_substeps_keep_order_L_Ts(substeps):
     """Substeps on the linearly interpolated samples: still O(L Ts), a smaller constant."""
@@ -170,6 +171,7 @@ def test_levant_substeps_keep_order_L_Ts(substeps):
     assert 3.0 <= err / err4 <= 5.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("eps", [1e-5, 1e-4, 1e-3])
 def test_levant_accuracy_is_order_sqrt_eps_L_with_noise(eps):
     Ts = 1e-4  # L Ts far below sqrt(eps L): the noise term dominates
