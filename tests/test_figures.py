@@ -127,7 +127,7 @@ def test_write_figures_writes_every_file(scara, tmp_path):
         assert path.stat().st_size > 5000
 
 
-@pytest.mark.parametrize("fmt", ["svg", "pdf"])
+@pytest.mark.parametrize("fmt", ["svg", pytest.param("pdf", marks=pytest.mark.slow)])
 def test_vector_formats(scara, tmp_path, fmt):
     figs = result_figures(scara)
     (path,) = save_figures({"voltages": figs["voltages"]}, tmp_path, fmt).values()
