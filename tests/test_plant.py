@@ -30,12 +30,12 @@ from scipy.linalg import expm
 
 import voltage_asmc as va
 from scara_model import analytic_D, coefficients, urdf_params
-from voltage_asmc.config import MotorsConfig, NoDisturbance
+from voltage_asmc.config import MotorsConfig
 from voltage_asmc.model.integrators import RK4, SemiLinearRK4, rk4_step
 from voltage_asmc.model.motor import Motors
 from voltage_asmc.model.plant import DoubleIntegrator, ElectricRobot
 from voltage_asmc.model.robot import Robot
-from voltage_asmc.signals.disturbance import make_disturbance
+from voltage_asmc.signals.disturbance import NoDisturbance, make_disturbance
 
 G0 = 9.81
 N = 3
