@@ -16,10 +16,6 @@ from voltage_asmc.config import (
 from voltage_asmc.sim.load import resolved_dict
 from voltage_asmc.studies.sweep_spec import load_sweep
 
-ROOT = Path(__file__).resolve().parents[1]
-SCARA = ROOT / "configs" / "scara.yaml"
-URDF = ROOT / "urdf" / "scara.urdf"
-
 
 def write(path: Path, data: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -50,20 +46,20 @@ def test_merge(base, child, merged):
     assert yaml.safe_dump(base) == before  # the base is not modified
 
 
-def test_base_gives_what_the_file_leaves_out(tmp_path):
+def test_base_gives_what_the_file_leaves_out(tmp_path, scara_config):
     """A two-line config elsewhere is scara.yaml with one gain changed (its relative
     urdf and output.dir resolved from scara.yaml's folder)."""
-    child = write(tmp_path / "child.yaml", {"base": str(SCARA), "controller": {"k": 2.0}})
+    child = write(tmp_path / "child.yaml", {"base": str(scara_config), "controller": {"k": 2.0}})
     got = resolved_dict(va.load_config(child))
-    assert got == resolved_dict(va.load_config(SCARA, ["controller.k=2.0"]))
+    assert got == resolved_dict(va.load_config(scara_config, ["controller.k=2.0"]))
 
 
-def test_base_is_relative_to_the_file_and_keeps_its_own_paths(tmp_path):
+def test_base_is_relative_to_the_file_and_keeps_its_own_paths(tmp_path, scara_urdf):
     """``base: ../x.yaml`` from a sub-folder; the base's relative urdf stays relative to
     the base's folder, the file's own paths to the file's folder."""
     write(tmp_path / "x.yaml", {"robot": {"urdf": str(Path("..") / "urdf" / "scara.urdf")}})
     (tmp_path / "urdf").mkdir()
-    (tmp_path / "urdf" / "scara.urdf").write_text(URDF.read_text())
+    (tmp_path / "urdf" / "scara.urdf").write_text(scara_urdf.read_text())
     child = write(tmp_path / "sub" / "c.yaml", {"base": "../x.yaml", "output": {"dir": "out"}})
     with pytest.raises(va.ConfigError, match="URDF file not found"):
         va.Robot.from_config(read_config(child))  # ../urdf from x.yaml is tmp_path.parent/urdf
@@ -73,9 +69,11 @@ def test_base_is_relative_to_the_file_and_keeps_its_own_paths(tmp_path):
     assert cfg.resolve_path(cfg.output.dir) == (tmp_path / "sub" / "out").resolve()
 
 
-def test_base_chain(tmp_path):
+def test_base_chain(tmp_path, scara_urdf):
     """c -> b -> a: the nearest file wins, each level merged in."""
-    write(tmp_path / "a.yaml", {"robot": {"urdf": str(URDF)}, "motors": {"R": 1.0, "L": 0.002}})
+    write(
+        tmp_path / "a.yaml", {"robot": {"urdf": str(scara_urdf)}, "motors": {"R": 1.0, "L": 0.002}}
+    )
     write(tmp_path / "b.yaml", {"base": "a.yaml", "motors": {"R": 2.0}, "metrics": {}})
     c = write(tmp_path / "c.yaml", {"base": "b.yaml", "motors": {"Km": 0.3}})
     data, chain = resolve_bases(yaml.safe_load(c.read_text()), c)
@@ -94,9 +92,9 @@ def test_base_chain(tmp_path):
         ({"a.yaml": "b.yaml", "b.yaml": "c.yaml", "c.yaml": "b.yaml"}, "a.yaml", "c.yaml"),
     ],
 )
-def test_a_base_cycle_names_the_file_and_field(tmp_path, files, start, looping):
+def test_a_base_cycle_names_the_file_and_field(tmp_path, files, start, looping, scara_urdf):
     for name, base in files.items():
-        write(tmp_path / name, {"base": base, "robot": {"urdf": str(URDF)}})
+        write(tmp_path / name, {"base": base, "robot": {"urdf": str(scara_urdf)}})
     with pytest.raises(va.ConfigError, match="loops back") as info:
         read_config(tmp_path / start)
     assert info.value.field == "base"
@@ -121,28 +119,31 @@ def test_base_must_be_a_path(tmp_path, value):
     assert info.value.field == "base"
 
 
-def test_errors_of_merged_values_name_the_file_being_loaded(tmp_path):
-    child = write(tmp_path / "c.yaml", {"base": str(SCARA), "motors": {"R": 0}})
+def test_errors_of_merged_values_name_the_file_being_loaded(tmp_path, scara_config):
+    child = write(tmp_path / "c.yaml", {"base": str(scara_config), "motors": {"R": 0}})
     with pytest.raises(va.ConfigError) as info:
         va.load_config(child)
     assert (info.value.field, info.value.file) == ("motors.R", child.resolve())
 
 
-def test_parse_config_resolves_base_relative_to_its_source(tmp_path):
-    write(tmp_path / "a.yaml", {"robot": {"urdf": str(URDF)}, "metrics": {"steady_after": 3}})
+def test_parse_config_resolves_base_relative_to_its_source(tmp_path, scara_urdf):
+    write(tmp_path / "a.yaml", {"robot": {"urdf": str(scara_urdf)}, "metrics": {"steady_after": 3}})
     cfg = parse_config({"base": "a.yaml"}, tmp_path / "here.yaml")
     assert cfg.metrics.steady_after == 3.0
 
 
-def test_overrides_apply_after_the_base(tmp_path):
-    child = write(tmp_path / "c.yaml", {"base": str(SCARA), "controller": {"k": 2.0}})
+def test_overrides_apply_after_the_base(tmp_path, scara_config):
+    child = write(tmp_path / "c.yaml", {"base": str(scara_config), "controller": {"k": 2.0}})
     cfg = va.load_config(child, ["controller.k=3", "disturbance=none"])
     assert cfg.controller.model_extra["k"] == 3 and cfg.disturbance.type == "none"
 
 
-def test_a_sweep_over_a_config_with_a_base(tmp_path):
+def test_a_sweep_over_a_config_with_a_base(tmp_path, scara_config, scara_urdf):
     """The sweep's base may itself extend a config; its identity covers the whole chain."""
-    write(tmp_path / "a.yaml", yaml.safe_load(SCARA.read_text()) | {"robot": {"urdf": str(URDF)}})
+    write(
+        tmp_path / "a.yaml",
+        yaml.safe_load(scara_config.read_text()) | {"robot": {"urdf": str(scara_urdf)}},
+    )
     write(tmp_path / "b.yaml", {"base": "a.yaml", "simulation": {"duration": 0.05}})
     sweep = write(tmp_path / "s.yaml", {"base": "b.yaml", "grid": {"controller.k": [1, 2]}})
     sw = load_sweep(sweep)
@@ -153,20 +154,20 @@ def test_a_sweep_over_a_config_with_a_base(tmp_path):
     assert load_sweep(sweep).identity()["base_sha256"] != before["base_sha256"]
 
 
-def test_read_config_data_has_no_base_key():
-    data = read_config_data(ROOT / "configs" / "tune-scara.yaml")
+def test_read_config_data_has_no_base_key(root):
+    data = read_config_data(root / "configs" / "tune-scara.yaml")
     assert "base" not in data and data["controller"]["theta"] == 750.0
 
 
-def test_schema_only_aliases_are_deprecated(tmp_path):
+def test_schema_only_aliases_are_deprecated(tmp_path, scara_config, scara_urdf):
     """voltage_asmc.config.load_config / config_from_dict check the schema only."""
     from voltage_asmc import config
 
     with pytest.warns(DeprecationWarning, match="voltage_asmc.load_config"):
-        cfg = config.load_config(SCARA, ["controller.thetta=1"])  # a gain is not schema
+        cfg = config.load_config(scara_config, ["controller.thetta=1"])  # a gain is not schema
     assert cfg.controller.model_extra["thetta"] == 1
     with pytest.raises(va.ConfigError, match="did you mean 'theta'"):
-        va.load_config(SCARA, ["controller.thetta=1"])
-    data = {"robot": {"urdf": str(URDF)}, "disturbance": {"type": "ramp"}}
+        va.load_config(scara_config, ["controller.thetta=1"])
+    data = {"robot": {"urdf": str(scara_urdf)}, "disturbance": {"type": "ramp"}}
     with pytest.warns(DeprecationWarning, match="sim.load.config_from_dict"):
         assert config.config_from_dict(data).disturbance.type == "ramp"
