@@ -215,9 +215,9 @@ CLEAN = {
     "model/plant.py": "from ..config.fields import per_joint\n",
     "signals/trajectory.py": "from voltage_asmc.config import Config\n",
     "results/figures.py": "def f():\n    from ..controllers import REGISTRY\n",
-    "sim/__init__.py": "from .simulator import simulate\n",
-    "sim/simulator.py": "from ..model import plant\nfrom ..signals import trajectory\n",
-    "studies/sweep.py": "import voltage_asmc.sim.simulator as s\n",
+    "sim/__init__.py": "from .setup import build\n",
+    "sim/setup.py": "from ..model import plant\nfrom ..signals import trajectory\n",
+    "studies/sweep.py": "import voltage_asmc.sim.setup as s\n",
     "cli/app.py": "from ..studies import sweep\n",
 }
 
@@ -239,8 +239,8 @@ def test_imports_are_resolved_to_modules(tmp_path):
         (f"{va}.model.plant", f"{va}.config.fields"),
         (f"{va}.signals.trajectory", f"{va}.config"),  # absolute
         (f"{va}.results.figures", f"{va}.controllers"),  # inside a function
-        (f"{va}.sim.simulator", f"{va}.model.plant"),
-        (f"{va}.studies.sweep", f"{va}.sim.simulator"),  # import a.b.c as s
+        (f"{va}.sim.setup", f"{va}.model.plant"),
+        (f"{va}.studies.sweep", f"{va}.sim.setup"),  # import a.b.c as s
         (f"{va}.cli.app", f"{va}.studies.sweep"),
     }
     assert expected <= edges
@@ -254,7 +254,7 @@ def test_namespace_packages_and_missing_modules_keep_their_names(tmp_path):
         **CLEAN,
         "results/result.py": "from .signals import SIGNALS\nfrom .missing import x\n",
         "results/signals.py": "SIGNALS = {}\n",
-        "sim/simulator.py": "from ..results import result\nfrom ..results.gone import y\n",
+        "sim/setup.py": "from ..results import result\nfrom ..results.gone import y\n",
     }
     del tree["results/figures.py"]
     edges = import_edges(write_tree(tmp_path, tree, namespace=("results",)))
@@ -264,8 +264,8 @@ def test_namespace_packages_and_missing_modules_keep_their_names(tmp_path):
     assert {
         (f"{va}.results.result", f"{va}.results.signals"),
         (f"{va}.results.result", f"{va}.results.missing"),
-        (f"{va}.sim.simulator", f"{va}.results.result"),
-        (f"{va}.sim.simulator", f"{va}.results.gone"),
+        (f"{va}.sim.setup", f"{va}.results.result"),
+        (f"{va}.sim.setup", f"{va}.results.gone"),
     } <= found
     assert not any(b == va for _, b in found)  # never the top package by mistake
     assert layer_violations(edges) == []
@@ -287,11 +287,11 @@ def test_a_cycle_is_found_and_named(tmp_path):
 
 
 def test_an_upward_import_is_found(tmp_path):
-    tree = {**CLEAN, "model/plant.py": "def f():\n    from ..sim import simulator\n"}
+    tree = {**CLEAN, "model/plant.py": "def f():\n    from ..sim import setup\n"}
     problems = layer_violations(import_edges(write_tree(tmp_path, tree)))
     assert problems == [
         "upward import: voltage_asmc.model.plant (model, layer 2) -> "
-        "voltage_asmc.sim.simulator (sim, layer 4) at voltage_asmc/model/plant.py:2"
+        "voltage_asmc.sim.setup (sim, layer 4) at voltage_asmc/model/plant.py:2"
     ]
 
 

@@ -23,8 +23,7 @@ from .config import Config
 from .errors import ConfigError, RobotError, SimulationError, VoltageAsmcError
 from .model.robot import Robot
 from .results.result import Result, load_result
-from .sim.load import load_config
-from .sim.simulator import build, simulate
+from .sim import build, load_config, simulate
 
 __version__ = "0.1.0"
 

@@ -29,9 +29,7 @@ from ..config import (
 )
 from ..errors import ConfigError
 from ..signals import SECTIONS
-from ..sim.load import config_from_dict, resolved_dict
-
-CONTROLLER_TYPE = "controller.type"
+from ..sim import config_from_dict, resolved_dict
 
 
 class _Strict(BaseModel):
