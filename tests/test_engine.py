@@ -8,7 +8,6 @@ All runs are 0.05 s SCARA runs (configs/scara.yaml shortened).
 from __future__ import annotations
 
 import pickle
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,15 +28,14 @@ from voltage_asmc.studies.engine import (
     run_tasks,
 )
 
-ROOT = Path(__file__).parents[1]
 JOINTS = ["joint1", "joint2", "joint3"]
 
 
 @pytest.fixture(scope="module")
-def base(tmp_path_factory) -> tuple[dict, str]:
+def base(tmp_path_factory, scara_config, scara_urdf) -> tuple[dict, str]:
     """configs/scara.yaml as data, 0.05 s long, written beside its own copy."""
-    data = yaml.safe_load((ROOT / "configs" / "scara.yaml").read_text())
-    data["robot"]["urdf"] = str(ROOT / "urdf" / "scara.urdf")
+    data = yaml.safe_load(scara_config.read_text())
+    data["robot"]["urdf"] = str(scara_urdf)
     data["simulation"]["duration"] = 0.05
     path = tmp_path_factory.mktemp("engine") / "base.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -1,7 +1,5 @@
 """LoopOptions (sim/options.py) and the ``simulation:`` fields it is built from."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -9,12 +7,10 @@ import voltage_asmc as va
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.sim import LoopOptions
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 
-
-def test_from_config_takes_the_simulation_section():
+def test_from_config_takes_the_simulation_section(scara_config):
     cfg = va.load_config(
-        CONFIG,
+        scara_config,
         {"simulation.duration": 2.0, "simulation.log_every": 3, "simulation.input_delay": 0.004},
     )
     opts = LoopOptions.from_config(cfg.simulation, ["a", "b", "c"])
@@ -52,14 +48,14 @@ def test_bad_options_are_refused(kwargs, match):
         LoopOptions(**{**base, **kwargs})
 
 
-def test_log_every_one_is_the_default():
-    assert va.load_config(CONFIG).simulation.log_every == 1
+def test_log_every_one_is_the_default(scara_config):
+    assert va.load_config(scara_config).simulation.log_every == 1
 
 
 @pytest.mark.parametrize("bad", ["0", "-3", "2.5"])
-def test_log_every_must_be_a_positive_integer(bad):
+def test_log_every_must_be_a_positive_integer(bad, scara_config):
     with pytest.raises(ConfigError, match="log_every"):
-        va.load_config(CONFIG, [f"simulation.log_every={bad}"])
+        va.load_config(scara_config, [f"simulation.log_every={bad}"])
 
 
 @pytest.mark.parametrize(
@@ -70,8 +66,8 @@ def test_log_every_must_be_a_positive_integer(bad):
         (1e-4, "multiple of control_period"),
     ],
 )
-def test_delay_must_be_a_nonnegative_multiple_of_the_control_period(delay, match):
+def test_delay_must_be_a_nonnegative_multiple_of_the_control_period(delay, match, scara_config):
     with pytest.raises(ConfigError, match=match) as info:
-        va.load_config(CONFIG, {"simulation.input_delay": delay})
-    assert str(CONFIG.resolve()) in str(info.value)
+        va.load_config(scara_config, {"simulation.input_delay": delay})
+    assert str(scara_config.resolve()) in str(info.value)
     assert info.value.field == "simulation.input_delay"

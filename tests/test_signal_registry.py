@@ -1,7 +1,6 @@
 """Registries of trajectories and disturbances (signals/registry.py): a new kind is one
 class plus a register call, and its section is validated by its own model."""
 
-from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -13,8 +12,6 @@ from voltage_asmc.signals import DISTURBANCES, SECTIONS, TRAJECTORIES, Disturban
 from voltage_asmc.signals.disturbance import PulseDisturbance
 from voltage_asmc.signals.registry import Registry
 from voltage_asmc.sim.load import resolved_dict
-
-SCARA = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 
 
 class RampParams(Section):
@@ -50,8 +47,8 @@ def ramp(monkeypatch):
     monkeypatch.setitem(DISTURBANCES.kinds, "ramp", Ramp)
 
 
-def test_a_registered_disturbance_runs_from_a_config(ramp):
-    cfg = va.load_config(SCARA, ["disturbance={type: ramp, slope: [1, 0, 2]}"])
+def test_a_registered_disturbance_runs_from_a_config(ramp, scara_config):
+    cfg = va.load_config(scara_config, ["disturbance={type: ramp, slope: [1, 0, 2]}"])
     setup = va.build(cfg)
     assert isinstance(setup.disturbance, Ramp)
     np.testing.assert_allclose(setup.disturbance(2.0), [2.0, 0.0, 4.0], rtol=0, atol=0)
@@ -68,25 +65,25 @@ def test_a_registered_disturbance_runs_from_a_config(ramp):
         ("disturbance={type: rampp}", "disturbance.type", ["'rampp'", "'ramp'", "'pulse'"]),
     ],
 )  # fmt: skip
-def test_its_errors_name_the_field(ramp, override, field, words):
+def test_its_errors_name_the_field(ramp, override, field, words, scara_config):
     with pytest.raises(va.ConfigError) as info:
-        va.load_config(SCARA, [override])
-    assert (info.value.field, info.value.file) == (field, SCARA.resolve())
+        va.load_config(scara_config, [override])
+    assert (info.value.field, info.value.file) == (field, scara_config.resolve())
     assert all(w in str(info.value) for w in words), str(info.value)
 
 
-def test_a_wrong_length_is_reported_at_build(ramp):
-    cfg = va.load_config(SCARA, ["disturbance={type: ramp, slope: [1, 2]}"])
+def test_a_wrong_length_is_reported_at_build(ramp, scara_config):
+    cfg = va.load_config(scara_config, ["disturbance={type: ramp, slope: [1, 2]}"])
     with pytest.raises(va.ConfigError, match="list of 3 values") as info:
         va.build(cfg)
-    assert (info.value.field, info.value.file) == ("disturbance.slope", SCARA.resolve())
+    assert (info.value.field, info.value.file) == ("disturbance.slope", scara_config.resolve())
 
 
-def test_sweeps_may_set_its_keys(ramp, tmp_path):
+def test_sweeps_may_set_its_keys(ramp, tmp_path, scara_config):
     from voltage_asmc.studies.sweep_spec import load_sweep
 
     sweep = tmp_path / "s.yaml"
-    sweep.write_text(f"base: {SCARA}\ngrid:\n  disturbance.slope: [1, 2]\n")
+    sweep.write_text(f"base: {scara_config}\ngrid:\n  disturbance.slope: [1, 2]\n")
     assert [r.values for r in load_sweep(sweep).runs] == [
         {"disturbance.slope": 1},
         {"disturbance.slope": 2},

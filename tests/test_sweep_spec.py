@@ -12,16 +12,20 @@ import yaml
 from voltage_asmc import ConfigError
 from voltage_asmc.studies.sweep_spec import Distribution, RandomSpec, draw_samples, load_sweep
 
-ROOT = Path(__file__).parents[1]
 
+@pytest.fixture
+def write(scara_urdf):
+    """write(folder, spec, name): a sweep file on a minimal base config (the SCARA)."""
 
-def write(folder: Path, spec: dict, name: str = "sweep.yaml") -> Path:
-    base = folder / "base.yaml"
-    if not base.exists():
-        base.write_text(f"robot: {{urdf: {ROOT / 'urdf' / 'scara.urdf'}}}\n")
-    path = folder / name
-    path.write_text(yaml.safe_dump({"base": "base.yaml", **spec}, sort_keys=False))
-    return path
+    def make(folder: Path, spec: dict, name: str = "sweep.yaml") -> Path:
+        base = folder / "base.yaml"
+        if not base.exists():
+            base.write_text(f"robot: {{urdf: {scara_urdf}}}\n")
+        path = folder / name
+        path.write_text(yaml.safe_dump({"base": "base.yaml", **spec}, sort_keys=False))
+        return path
+
+    return make
 
 
 def test_each_kind_draws_its_documented_stream():
@@ -77,7 +81,7 @@ def test_draw_samples_is_keyed_by_sorted_name_and_independent_of_order():
     assert draw_samples(dict(reversed(dists.items())), 3, seed=9) == samples
 
 
-def test_grid_runs_are_the_product_with_the_first_key_slowest(tmp_path):
+def test_grid_runs_are_the_product_with_the_first_key_slowest(tmp_path, write):
     sweep = load_sweep(
         write(tmp_path, {"grid": {"controller.lambda": [1, 2], "motors.R": [3, 4, 5]}})
     )
@@ -89,7 +93,7 @@ def test_grid_runs_are_the_product_with_the_first_key_slowest(tmp_path):
     assert sweep.distributions == {}
 
 
-def test_random_keys_follow_the_grid_keys_sorted(tmp_path):
+def test_random_keys_follow_the_grid_keys_sorted(tmp_path, write):
     spec = {
         "grid": {"motors.R": [1]},
         "random": {"samples": 2, "seed": 0, "plant.mass_scale": {"uniform": [1, 2]},
@@ -109,7 +113,7 @@ def test_random_keys_follow_the_grid_keys_sorted(tmp_path):
         "disturbance.period",  # a key of any disturbance kind
     ],
 )
-def test_keys_the_config_can_take_are_accepted(tmp_path, key):
+def test_keys_the_config_can_take_are_accepted(tmp_path, key, write):
     assert load_sweep(write(tmp_path, {"grid": {key: [1]}})).keys == [key]
 
 
@@ -121,13 +125,13 @@ def test_keys_the_config_can_take_are_accepted(tmp_path, key):
         ("motors.Rr", "grid.motors.Rr", "in section 'motors'"),
     ],
 )
-def test_a_bad_key_names_the_field(tmp_path, key, field, words):
+def test_a_bad_key_names_the_field(tmp_path, key, field, words, write):
     with pytest.raises(ConfigError) as info:
         load_sweep(write(tmp_path, {"grid": {key: [1]}}))
     assert info.value.field == field and words in str(info.value)
 
 
-def test_a_key_in_grid_and_random_and_a_missing_base_are_refused(tmp_path):
+def test_a_key_in_grid_and_random_and_a_missing_base_are_refused(tmp_path, write):
     both = {"grid": {"motors.R": [1]}, "random": {"samples": 1, "seed": 0,
                                                    "motors.R": {"uniform": [1, 2]}}}  # fmt: skip
     with pytest.raises(ConfigError, match="either in 'grid:' or in 'random:'"):
@@ -139,7 +143,7 @@ def test_a_key_in_grid_and_random_and_a_missing_base_are_refused(tmp_path):
     assert info.value.field == "base" and "base config not found" in info.value.reason
 
 
-def test_default_out_and_identity(tmp_path, monkeypatch):
+def test_default_out_and_identity(tmp_path, monkeypatch, write):
     monkeypatch.chdir(tmp_path)
     plain = load_sweep(write(tmp_path, {"grid": {"motors.R": [1]}}, "plain.yaml"))
     assert plain.default_out() == (tmp_path / "results" / "plain").resolve()

@@ -3,8 +3,6 @@ failed runs counted not averaged, summary.md and summary.png, from hand-made row
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 import yaml
@@ -12,7 +10,6 @@ import yaml
 from voltage_asmc.studies.sweep_spec import load_sweep
 from voltage_asmc.studies.sweep_summary import markdown, summarize, write_summary
 
-ROOT = Path(__file__).parents[1]
 JOINTS = ["j1", "j2"]
 UNITS = ["rad", "m"]
 
@@ -37,8 +34,8 @@ ROWS = [
 
 
 @pytest.fixture
-def sweep(tmp_path):
-    (tmp_path / "base.yaml").write_text(f"robot: {{urdf: {ROOT / 'urdf' / 'scara.urdf'}}}\n")
+def sweep(tmp_path, scara_urdf):
+    (tmp_path / "base.yaml").write_text(f"robot: {{urdf: {scara_urdf}}}\n")
     grid = {"controller.type": ["asmc", "dsmc"], "disturbance.amplitude": [0, 5]}
     spec = {"base": "base.yaml", "grid": grid}
     path = tmp_path / "sweep.yaml"
