@@ -15,6 +15,7 @@ def run(argv, capsys):
     return code, captured.out, captured.err
 
 
+@pytest.mark.slow
 def test_simulate_writes_results_and_prints_metrics(scara_config, tmp_path, capsys):
     out = tmp_path / "run"
     code, stdout, _ = run(

@@ -62,16 +62,19 @@ def metric(data: dict, name: str, key: str) -> np.ndarray:
 # ----------------------------------------------------------------- the paper's claims
 
 
+@pytest.mark.slow
 def test_smc_chatters_at_least_100x_the_proposed_controller(scara_compare):
     ratio = metric(scara_compare, "smc", "chattering") / metric(scara_compare, "asmc", "chattering")
     assert np.all(ratio >= 100), ratio
 
 
+@pytest.mark.slow
 def test_dsmc_chatters_at_most_1_percent_of_smc(scara_compare):
     ratio = metric(scara_compare, "dsmc", "chattering") / metric(scara_compare, "smc", "chattering")
     assert np.all(ratio <= 0.01), ratio
 
 
+@pytest.mark.slow
 def test_dsmc_steady_error_at_least_3x_the_proposed_controller(scara_compare):
     ratio = metric(scara_compare, "dsmc", "rms_error_steady") / metric(
         scara_compare, "asmc", "rms_error_steady"
@@ -79,6 +82,7 @@ def test_dsmc_steady_error_at_least_3x_the_proposed_controller(scara_compare):
     assert np.all(ratio >= 3), ratio
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", NAMES)
 def test_applied_voltage_within_40_volts(scara_compare, name):
     with np.load(scara_compare["folder"] / name / "timeseries.npz") as z:
@@ -90,6 +94,7 @@ def test_applied_voltage_within_40_volts(scara_compare, name):
 # ----------------------------------------------------------------- what compare writes
 
 
+@pytest.mark.slow
 def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
     folder = scara_compare["folder"]
     assert sorted(p.name for p in folder.iterdir()) == sorted(
@@ -115,6 +120,7 @@ def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
         assert result.metrics["joint_units"] == ["rad", "rad", "m"]
 
 
+@pytest.mark.slow
 def test_result_configs_hold_the_paper_gains(scara_compare):
     folder = scara_compare["folder"]
     smc = yaml.safe_load((folder / "smc" / "config.yaml").read_text())["controller"]
@@ -125,6 +131,7 @@ def test_result_configs_hold_the_paper_gains(scara_compare):
     assert (asmc["theta"], asmc["terms"]) == (750.0, 4)  # from configs/scara.yaml
 
 
+@pytest.mark.slow
 def test_csv_has_one_row_per_controller_and_joint_with_the_metrics(scara_compare):
     rows = scara_compare["rows"]
     assert list(rows[0]) == ["joint", "unit", "controller", *METRICS]
@@ -138,11 +145,13 @@ def test_csv_has_one_row_per_controller_and_joint_with_the_metrics(scara_compare
                 assert scara_compare["table"][(name, joint)][key] == saved[key][i]
 
 
+@pytest.mark.slow
 def test_printed_table_equals_comparison_md(scara_compare):
     md = (scara_compare["folder"] / "comparison.md").read_text()
     assert scara_compare["stdout"] == md
 
 
+@pytest.mark.slow
 def test_markdown_rows_and_best_values(scara_compare):
     md = (scara_compare["folder"] / "comparison.md").read_text()
     head = md.splitlines()[2]

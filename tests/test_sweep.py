@@ -101,6 +101,7 @@ def test_jobs_2_gives_the_serial_rows(sweep_dir, serial_rows):
     assert without_wall_time(read_rows(sweep_dir / "jobs2")) == without_wall_time(serial_rows)
 
 
+@pytest.mark.dask
 def test_dask_local_cluster_gives_the_serial_rows(sweep_dir, serial_rows):
     distributed = pytest.importorskip("dask.distributed")
     with distributed.LocalCluster(
@@ -166,6 +167,7 @@ def _children(pid: int) -> list:
         return []
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_with_every_run_once(tmp_path):
     """SIGKILL of the parent mid-sweep leaves whole rows; --resume runs the rest, keeps
     the finished rows byte for byte and drops a partial last line."""
@@ -374,6 +376,7 @@ def test_metric_help_names_every_metric(capsys):
         assert name in text
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_finished_rows_and_exits_130(tmp_path):
     """SIGINT to the process group (Ctrl-C): exit code 130, one paragraph, rows kept."""
     write_base(tmp_path, duration=0.6)

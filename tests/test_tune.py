@@ -134,6 +134,7 @@ def test_parallel_batches_give_the_serial_baseline(study, parallel):
     assert done.trials == 4
 
 
+@pytest.mark.dask
 def test_dask_cluster_gives_the_trials_of_local_jobs(study, parallel, tmp_path):
     """The same batches (jobs=2) on a Dask LocalCluster: the same trials, as the study
     is told in trial order whoever finishes first."""
@@ -172,6 +173,7 @@ def test_diverging_trial_is_recorded_with_the_penalty(tmp_path):
     assert done.failed == 2 and done.best_number == 0
 
 
+@pytest.mark.slow
 def test_storage_resumes_the_study(tmp_path):
     config = write_config(tmp_path, {**TUNE, "params": {"controller.lambda": TUNE["params"]
                                                        ["controller.lambda"]}})  # fmt: skip
@@ -243,6 +245,7 @@ def test_simulate_ignores_the_tune_section(tmp_path):
     assert with_tune == plain.metrics["iae"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_trials_in_the_storage_and_a_resume_finishes(tmp_path):
     """Ctrl-C: exit 130, one paragraph, no output folder; the finished trials stay in
     the storage, the interrupted one is marked fail, a resume adds new trials."""
