@@ -1,4 +1,4 @@
-"""Shared fixtures: paths of the repository's configs and URDF."""
+"""Shared fixtures: paths of the repository's configs and URDF, and the default SCARA run."""
 
 from pathlib import Path
 
@@ -30,3 +30,12 @@ def panda_config() -> Path:
 @pytest.fixture(scope="session")
 def scara_urdf() -> Path:
     return ROOT / "urdf" / "scara.urdf"
+
+
+@pytest.fixture(scope="session")
+def scara_result(scara_config):
+    """The default run of configs/scara.yaml (28 s of the paper's SCARA, a Result),
+    computed once; tests only read it."""
+    import voltage_asmc as va
+
+    return va.simulate(va.load_config(scara_config))

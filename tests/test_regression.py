@@ -13,8 +13,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import voltage_asmc as va
-
 RTOL = 1e-9
 
 PINNED = {
@@ -38,11 +36,6 @@ PINNED_P_HAT_END = [
     [0.035656730987860846, -0.05268683555314726, -0.14203310763525898],
     [-0.21944277207078103, -0.23444722022965855, -0.2791036952756352],
 ]
-
-
-@pytest.fixture(scope="module")
-def scara_result(scara_config):
-    return va.simulate(va.load_config(scara_config))
 
 
 @pytest.mark.parametrize("name", sorted(PINNED))

@@ -11,11 +11,6 @@ from voltage_asmc.results.result import Result, load_result
 from voltage_asmc.results.signals import SIGNALS
 
 
-@pytest.fixture(scope="module")
-def scara_result(scara_config):
-    return va.simulate(va.load_config(scara_config))
-
-
 def small_result(**changes) -> Result:
     """A two-joint Result made by hand (revolute + prismatic)."""
     t = np.linspace(0.0, 0.2, 3)

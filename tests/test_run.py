@@ -13,11 +13,6 @@ SHORT = ["simulation.duration=0.25"]  # 250 control periods of 1 ms
 
 
 @pytest.fixture(scope="module")
-def scara_result(scara_config):
-    return va.simulate(va.load_config(scara_config))
-
-
-@pytest.fixture(scope="module")
 def short_result(scara_config):
     return va.simulate(va.load_config(scara_config, SHORT))
 
