@@ -93,3 +93,77 @@ def test_bases_drive_the_scara(scara_config, basis, terms):
     )
     m = va.simulate(cfg).metrics
     assert max(m["rms_error_steady"]) < 5e-4 and max(m["max_abs_voltage"]) <= 40
+
+
+def asmc_by_the_equations(calls, lam, eta, theta, vth, k, w, Ts):
+    """U and the logged values of eqs. (9)-(29) over a sequence of (t, q, q_dot, ref),
+    written plainly (Legendre zeta_0..zeta_3 of x = sin(w t)); states logged before
+    their update, every estimate starting at zero."""
+    n = len(lam)
+    P, eps, rho = np.zeros((4, n)), np.zeros(n), np.zeros(n)
+    out = []
+    for t, q, q_dot, ref in calls:
+        e, e_dot = ref.q - q, ref.q_dot - q_dot  # eq. (8)
+        s = e_dot + lam * e  # eq. (9)
+        x = np.sin(w * t)
+        psi = np.array([1.0, x, (3 * x**2 - 1) / 2, (5 * x**3 - 3 * x) / 2])  # eq. (14)
+        Y_hat = psi @ P  # eq. (16)
+        U = ref.q_ddot + Y_hat + rho * np.sign(s) + lam * e_dot + eps + k * s  # eq. (12)
+        out.append({"U": U, "s": s, "Y_hat": Y_hat, "P_hat": P.copy(), "eps_hat": eps.copy(),
+                    "rho_hat": rho.copy()})  # fmt: skip
+        P = P + Ts * theta * np.outer(psi, s)  # erratum 2
+        eps = eps + Ts * vth * s  # eq. (27)
+        rho = rho + Ts * eta * np.abs(s)  # eq. (29)
+    return out, (P, eps, rho)
+
+
+def test_adaptive_laws_with_both_signs_of_s_on_different_joints():
+    """Every law of eqs. (12)-(29) over four samples, per-joint gains, with s > 0 on joint 1,
+    s < 0 on joint 2 and s = 0 on joint 3 at every sample: rho_hat grows by eta |s| on
+    both signed joints (eq. 29), P_hat and eps_hat follow the sign of s (erratum 2, eq. 27),
+    d_hat = rho_hat sign(s) (eq. 18) and nothing moves where s = 0."""
+    lam = np.array([10.0, 5.0, 2.0])
+    eta, theta = np.array([0.5, 0.25, 0.75]), np.array([3.0, 7.0, 1.0])
+    vth, k = np.array([2.0, 0.5, 4.0]), np.array([1.5, 2.5, 0.5])
+    w, Ts = 0.4, 1e-3
+    gains = {"lambda": lam, "eta": eta, "theta": theta, "vartheta": vth, "k": k}
+    c = make(3, **{g: v.tolist() for g, v in gains.items()}, omega0=w, terms=3)
+    ref = Reference(np.array([0.15, -0.1, 0.2]), np.array([0.2, 0.1, -0.3]),
+                    np.array([1.0, -2.0, 0.5]), np.zeros(3))  # fmt: skip
+    calls = []
+    for j, t in enumerate([1.3, 1.301, 1.302, 1.303]):
+        # e = [0.05 + j/100, -0.1 - j/100, 0], e_dot = [-0.1, 0.1, 0]: s = [+, -, 0]
+        q = ref.q - np.array([0.05 + 0.01 * j, -0.1 - 0.01 * j, 0.0])
+        q_dot = ref.q_dot - np.array([-0.1, 0.1, 0.0])
+        calls.append((t, q, q_dot, ref))
+    want, (P, eps, rho) = asmc_by_the_equations(calls, lam, eta, theta, vth, k, w, Ts)
+    for (t, q, q_dot, r), expected in zip(calls, want, strict=True):
+        U = c.compute(t, q, q_dot, r)
+        s = expected["s"]
+        assert s[0] > 0 and s[1] < 0 and s[2] == 0
+        np.testing.assert_allclose(U, expected["U"], rtol=1e-13, atol=1e-15)
+        log = c.log_values()
+        assert set(log) == set(c.logged)
+        for name in ("s", "Y_hat", "P_hat", "eps_hat", "rho_hat"):
+            np.testing.assert_allclose(log[name], expected[name], rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(c.P_hat, P, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(c.eps_hat, eps, rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(c.rho_hat, rho, rtol=1e-13, atol=1e-15)
+    assert rho[0] > 0 and rho[1] > 0 and eps[0] > 0 > eps[1]  # |s| vs s: rho grows on both
+    assert not c.P_hat[:, 2].any() and c.eps_hat[2] == 0 and c.rho_hat[2] == 0
+
+
+def test_the_switch_of_d_hat_is_the_boundary_layer_one():
+    """d_hat = rho_hat sat(s / phi) with switching: sat (eq. 18 with a boundary layer):
+    after one sample, U differs from the sign() law by rho_hat (sat(s / phi) - sign(s))."""
+    ctx_gains = {"lambda": 10.0, "eta": 100.0, "theta": 0.0, "vartheta": 0.0, "k": 0.0}
+    sign, sat = make(2, **ctx_gains), make(2, **ctx_gains, switching="sat", phi=2.0)
+    ref = Reference(np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2))
+    q = np.array([-0.1, 0.05])  # s = lambda e = [1, -0.5]
+    for c in (sign, sat):
+        c.compute(0.0, q, np.zeros(2), ref)
+    U_sign, U_sat = (c.compute(1e-3, q, np.zeros(2), ref) for c in (sign, sat))
+    rho = 1e-3 * 100.0 * np.array([1.0, 0.5])
+    np.testing.assert_allclose(sat.rho_hat, 2 * rho, rtol=1e-14)
+    np.testing.assert_allclose(U_sat - U_sign, rho * (np.array([0.5, -0.25]) - [1, -1]),
+                               rtol=1e-12)  # fmt: skip

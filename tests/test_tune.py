@@ -189,6 +189,28 @@ def test_storage_resumes_the_study(tmp_path):
     assert not (tmp_path / "c").exists()
 
 
+
+def test_resume_of_a_finished_tuning_evaluates_no_trial(tmp_path):
+    """Resume contract: a study that already holds its trials runs none of them again.
+    Counted by the trials the tuning reports finishing (progress) and by trials.csv,
+    which comes out byte for byte the same."""
+    tune = {**TUNE, "params": {"controller.lambda": TUNE["params"]["controller.lambda"]},
+            "duration": 0.1}  # fmt: skip
+    config = write_config(tmp_path, tune)
+    url = f"sqlite:///{tmp_path / 'tune.db'}"
+    first: list[tuple[int, int]] = []
+    run_tuning(config, 2, storage=url, out_dir=tmp_path / "a", progress=lambda *a: first.append(a))
+    assert first == [(0, 2), (1, 2), (2, 2)]
+    again: list[tuple[int, int]] = []
+    done = run_tuning(
+        config, 2, storage=url, out_dir=tmp_path / "b", progress=lambda *a: again.append(a)
+    )
+    assert again == [(2, 2)]  # finished before it started: no trial evaluated
+    assert done.trials == 2
+    trials = (tmp_path / "a" / "trials.csv").read_bytes()
+    assert (tmp_path / "b" / "trials.csv").read_bytes() == trials
+
+
 BAD = [
     ({"controller.lamda": {"low": 1, "high": 5}}, {}, ["tune.params.controller.lamda",
                                                          "did you mean 'lambda'"]),
