@@ -232,7 +232,6 @@ def test_existing_output_needs_resume_and_the_same_sweep(tmp_path):
         run_sweep(other, tmp_path / "out", jobs=1, resume=True)
 
 
-
 def _mtimes(folder: Path) -> dict[str, int]:
     return {str(p.relative_to(folder)): p.stat().st_mtime_ns for p in folder.rglob("*")}
 

@@ -189,7 +189,6 @@ def test_storage_resumes_the_study(tmp_path):
     assert not (tmp_path / "c").exists()
 
 
-
 def test_resume_of_a_finished_tuning_evaluates_no_trial(tmp_path):
     """Resume contract: a study that already holds its trials runs none of them again.
     Counted by the trials the tuning reports finishing (progress) and by trials.csv,
