@@ -167,3 +167,19 @@ def test_the_switch_of_d_hat_is_the_boundary_layer_one():
     np.testing.assert_allclose(sat.rho_hat, 2 * rho, rtol=1e-14)
     np.testing.assert_allclose(U_sat - U_sign, rho * (np.array([0.5, -0.25]) - [1, -1]),
                                rtol=1e-12)  # fmt: skip
+
+
+@pytest.mark.parametrize("basis", ["legendre", "chebyshev", "fourier"])
+def test_compute_allocates_nothing_but_the_voltage_it_returns(basis):
+    """The documented per-sample contract: e, e_dot, s, Psi, the log and the adaptive-law
+    update live in the controller's own buffers; only U is new (here 40000 joints, so
+    one more array of the joints' size would be plain)."""
+    from allocation import peak_allocation
+
+    n = 40_000
+    c = make(n, basis=basis, terms=3)
+    rng = np.random.default_rng(0)
+    ref = Reference(*rng.normal(size=(4, n)))
+    q, q_dot = rng.normal(size=(2, n))
+    U = c.compute(0.1, q, q_dot, ref)
+    assert peak_allocation(lambda: c.compute(0.1, q, q_dot, ref)) < 1.5 * U.nbytes

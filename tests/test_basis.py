@@ -123,3 +123,15 @@ def test_fourier_basis_closed_form(harmonics):
     G = np.array([b.evaluate(x) for x in ts])
     gram = G.T @ G / len(ts)
     np.testing.assert_allclose(gram, np.diag([1.0] + [0.5] * (2 * harmonics)), atol=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(BASES))
+def test_every_basis_fills_and_returns_the_given_buffer(name):
+    """evaluate(t, out) writes Psi(t) into out and returns it (the estimator reads Psi
+    from its own buffer); without out it returns a new array with the same values."""
+    basis = make_basis(name, 3, 0.4)
+    for t in (0.0, 1.3, 7.0):
+        out = np.full(basis.size, np.nan)
+        psi = basis.evaluate(t, out)
+        assert psi is out
+        np.testing.assert_array_equal(out, basis.evaluate(t))

@@ -188,3 +188,103 @@ def test_registered_with_paper_defaults():
     p = DSMCParams()
     assert (p.rho1, p.rho2, p.b1, p.b2, p.L) == (RHO1, RHO2, B1, B2, L)  # Section V
     assert p.acceleration == "measured" and p.anti_windup is False
+
+
+GAINS = {  # per joint, all different
+    "rho1": np.array([30.0, 20.0, 10.0]),
+    "rho2": np.array([200.0, 100.0, 50.0]),
+    "b1": np.array([60.0, 40.0, 30.0]),
+    "b2": np.array([400.0, 300.0, 200.0]),
+    "L": np.array([10.0, 20.0, 5.0]),
+}
+
+
+def dsmc_by_the_equations(calls, g, Ts, U_max=None):
+    """U and the logged values of eqs. (33)-(34) with erratum 4 over a sequence of
+    (q, q_dot, q_ddot, ref), written plainly; every state starts at zero and is logged
+    before its Euler update; with U_max the update of U_DSMC is clipped (anti-windup)."""
+    n = len(g["L"])
+    U, int_e, int_s1 = np.zeros(n), np.zeros(n), np.zeros(n)
+    d1 = g["rho1"] + g["b1"]  # eq. (34)
+    d2 = g["rho2"] + g["b2"] + g["rho1"] * g["b1"]
+    d3 = g["rho1"] * g["b2"] + g["rho2"] * g["b1"]
+    d4 = g["rho2"] * g["b2"]
+    out = []
+    for q, q_dot, q_ddot, ref in calls:
+        e, e_dot, e_ddot = ref.q - q, ref.q_dot - q_dot, ref.q_ddot - q_ddot
+        s1 = e_dot + g["rho1"] * e + g["rho2"] * int_e  # eq. (33)
+        s2 = (e_ddot + g["rho1"] * e_dot + g["rho2"] * e) + g["b1"] * s1 + g["b2"] * int_s1
+        lam = ref.q_ddot - U  # Lambda, eq. (34)
+        U_dot = ref.q_dddot + d1 * lam + d2 * e_dot + d3 * e + d4 * int_e + g["L"] * np.sign(s2)
+        out.append({"U": U.copy(), "sigma1": s1, "sigma2": s2, "U_internal": U.copy(),
+                    "U_dot": U_dot, "int_e": int_e.copy(), "int_sigma1": int_s1.copy(),
+                    "e_ddot": e_ddot})  # fmt: skip
+        U = U + Ts * U_dot
+        if U_max is not None:
+            U = np.clip(U, -U_max, U_max)
+        int_e, int_s1 = int_e + Ts * e, int_s1 + Ts * s1
+    return out
+
+
+def signed_calls(samples=5):
+    """Samples with e, e_dot, e_ddot > 0 on joint 1, < 0 on joint 2 and = 0 on joint 3
+    (so sigma_1, sigma_2 take both signs, and are zero on joint 3)."""
+    ref = Reference(np.array([0.3, -0.2, 0.1]), np.array([0.2, 0.4, -0.1]),
+                    np.array([1.5, -1.0, 0.5]), np.array([-0.7, 0.3, 0.2]))  # fmt: skip
+    calls = []
+    for j in range(samples):
+        err = np.array([0.05 + 0.01 * j, -0.04 - 0.02 * j, 0.0])
+        q = ref.q - err
+        q_dot = ref.q_dot - np.array([0.1 + 0.01 * j, -0.2 - 0.03 * j, 0.0])
+        q_ddot = ref.q_ddot - np.array([0.5, -0.3 * j, 0.0])
+        calls.append((q, q_dot, q_ddot, ref))
+    return calls
+
+
+@pytest.mark.parametrize("anti_windup", [False, True])
+def test_every_law_with_both_signs_on_different_joints(anti_windup):
+    """eqs. (33)-(34) over five samples with per-joint gains: sigma_1, sigma_2 > 0 on
+    joint 1, < 0 on joint 2 and zero on joint 3 (where the switching term vanishes); the
+    integrals int(e), int(sigma_1) and U_DSMC are forward Euler sums from zero. With
+    anti-windup and a per-joint U_max of 0.05 and 0.1 V, U_DSMC is held at +U_max on
+    joint 1 and -U_max on joint 2 once it gets there."""
+    U_max = np.array([0.05, 0.1, 40.0])
+    ctx = ControllerContext(3, TS, U_max)
+    params = DSMCParams(**{k: v.tolist() for k, v in GAINS.items()}, anti_windup=anti_windup)
+    ctrl = make_controller("dsmc", params, ctx)
+    calls = signed_calls()
+    want = dsmc_by_the_equations(calls, GAINS, TS, U_max if anti_windup else None)
+    for (q, q_dot, q_ddot, ref), expected in zip(calls, want, strict=True):
+        U = ctrl.compute(0.0, q, q_dot, ref, q_ddot)
+        np.testing.assert_allclose(U, expected["U"], rtol=1e-13, atol=1e-15)
+        log = ctrl.log_values()
+        assert set(log) == set(ctrl.logged)
+        for name in ctrl.logged:
+            np.testing.assert_allclose(log[name], expected[name], rtol=1e-13, atol=1e-15)
+        s1, s2 = expected["sigma1"], expected["sigma2"]
+        assert s1[0] > 0 > s1[1] and s2[0] > 0 > s2[1] and s1[2] == s2[2] == 0
+    last = want[-1]["U"]
+    if anti_windup:
+        np.testing.assert_array_equal(last[:2], [0.05, -0.1])  # held at the limits
+    else:
+        assert last[0] > 0.05 and last[1] < -0.1  # the free U_DSMC winds past them
+
+
+@pytest.mark.parametrize("acceleration", ["measured", "filtered"])
+def test_reset_gives_the_fresh_controller_back(acceleration):
+    """reset() puts U_DSMC, both integrals and the derivative filter back to zero: the
+    same samples then give the same outputs as a new controller."""
+    ctx = ControllerContext(3, TS, np.full(3, 40.0))
+    params = DSMCParams(**{k: v.tolist() for k, v in GAINS.items()}, acceleration=acceleration)
+    used, fresh = make_controller("dsmc", params, ctx), make_controller("dsmc", params, ctx)
+    calls = signed_calls()
+    for q, q_dot, q_ddot, ref in calls:
+        used.compute(0.0, q, q_dot, ref, q_ddot)
+    used.reset()
+    for k, (q, q_dot, q_ddot, ref) in enumerate(calls):
+        t = k * TS
+        np.testing.assert_array_equal(
+            used.compute(t, q, q_dot, ref, q_ddot), fresh.compute(t, q, q_dot, ref, q_ddot)
+        )
+        for name in used.logged:
+            np.testing.assert_array_equal(used.log_values()[name], fresh.log_values()[name])

@@ -102,6 +102,30 @@ def test_logged_s_and_voltage_follow_eq_32_from_the_logged_signals():
     )
 
 
+@pytest.mark.parametrize(("switching", "phi"), [("sign", 0.0), ("sat", 0.5)])
+def test_eq_32_with_both_signs_of_s_on_different_joints(switching, phi):
+    """U = q_ddot_d + lambda e_dot + Gamma switch(s) (eq. 32) with per-joint gains, s > 0 on
+    joint 1, s < 0 on joint 2 and s = 0 on joint 3 (no switching term there)."""
+    from voltage_asmc.controllers import Reference
+
+    lam, gamma = np.array([10.0, 5.0, 2.0]), np.array([10.0, 4.0, 7.0])
+    ctx = ControllerContext(N, TS, np.full(N, 40.0))
+    params = SMCParams(**{"lambda": lam.tolist(), "gamma": gamma.tolist(),
+                          "switching": switching, "phi": phi})  # fmt: skip
+    ctrl = make_controller("smc", params, ctx)
+    ref = Reference(np.array([0.15, -0.1, 0.2]), np.array([0.2, 0.1, -0.3]),
+                    np.array([1.0, -2.0, 0.5]), np.zeros(N))  # fmt: skip
+    e, e_dot = np.array([0.05, -0.1, 0.0]), np.array([-0.2, 0.3, 0.0])
+    for _ in range(2):  # no internal state: the same sample gives the same U
+        U = ctrl.compute(0.7, ref.q - e, ref.q_dot - e_dot, ref)
+        s = e_dot + lam * e  # eq. (9): [0.3, -0.2, 0]
+        switch = np.sign(s) if switching == "sign" else np.clip(s / phi, -1, 1)
+        np.testing.assert_allclose(U, ref.q_ddot + lam * e_dot + gamma * switch, rtol=1e-14)
+        np.testing.assert_allclose(ctrl.log_values()["s"], s, rtol=1e-14, atol=1e-16)
+        assert s[0] > 0 > s[1] and s[2] == 0 and list(ctrl.log_values()) == ["s"]
+        ctrl.reset()
+
+
 def test_registered_with_paper_defaults():
     assert "smc" in available()
     p = SMCParams()

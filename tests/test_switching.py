@@ -88,3 +88,24 @@ def test_tanh_layer_steady_state():
     chat, s_end = _smc_chattering("tanh", phi, d, gamma)
     np.testing.assert_allclose(s_end, phi * np.arctanh(d / gamma), rtol=1e-3)
     assert chat < 1.0
+
+
+def test_the_default_switch_is_sign_and_a_layer_has_no_default_width():
+    assert make_switch() is np.sign
+    for kind in ("sat", "tanh"):
+        with pytest.raises(ValueError, match="phi > 0"):
+            make_switch(kind)
+
+
+@pytest.mark.parametrize("kind", ["sign", "sat", "tanh"])
+def test_switch_writes_into_out_and_allocates_nothing(kind):
+    """switch(s, out=buf) returns buf holding the values (the control laws call it once
+    per sample): no array of the size of s is allocated."""
+    from allocation import peak_allocation
+
+    s = np.linspace(-1.0, 1.0, 100_001)
+    f = make_switch(kind, 0.1)
+    out = np.full_like(s, np.nan)
+    assert f(s, out=out) is out
+    np.testing.assert_array_equal(out, f(s))
+    assert peak_allocation(lambda: f(s, out=out)) < s.nbytes / 10
