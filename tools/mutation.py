@@ -58,7 +58,7 @@ TESTS: dict[str, list[str]] = {
     "controllers.dsmc": ["test_dsmc.py"],
     "controllers.basis": ["test_basis.py", "test_asmc.py"],
     "controllers.switching": ["test_switching.py"],
-    "model.plant": ["test_plant.py", "test_integrators.py"],
+    "model.plant": ["test_plant.py", "test_plant_interface.py", "test_integrators.py"],
     "model.motor": ["test_motor.py", "test_plant.py"],
     "model.integrators": ["test_integrators.py", "test_plant.py"],
     "sim.loop": ["test_loop.py", "test_loop_hold.py"],
