@@ -237,3 +237,85 @@ def test_constant_until_stops_just_before_the_next_jump(name, t, expected):
         assert until == expected
     else:
         assert expected - 1e-7 < until < expected  # margin 1e-9 relative
+
+
+# ---------------------------------------- edges of constant_until, built inside the tests
+
+
+def test_sine_evaluate_into_is_the_formula_with_per_joint_frequencies():
+    """d = offset + a sin(2 pi f (t - start) + phase) for t >= start, 0 before, with a
+    different frequency on every joint; evaluate_into gives the same bits as __call__."""
+    a, f, ph = np.array([2.0, -1.0, 0.5]), np.array([0.5, 2.0, 3.0]), np.array([0.3, 0.0, 1.0])
+    off, start = np.array([0.1, 0.0, -0.2]), np.array([0.0, 1.0, 2.0])
+    sine, out = Sine(a, f, ph, off, start), np.empty(3)
+    for t in (0.0, 0.7, 1.0, 1.9, 2.5, 4.25):
+        want = np.where(t >= start, off + a * np.sin(2 * np.pi * f * (t - start) + ph), 0.0)
+        np.testing.assert_allclose(sine(t), want, rtol=1e-14, atol=1e-15)
+        assert sine.evaluate_into(t, out) is out
+        np.testing.assert_array_equal(out, sine(t))
+
+
+def test_sine_evaluate_into_allocates_nothing():
+    """The loop evaluates a sine at every RK4 stage: into preallocated buffers only."""
+    from allocation import peak_allocation
+
+    n = 100_000
+    ones = np.ones(n)
+    sine, out = Sine(ones, 2 * ones, 0 * ones, 0 * ones, 0 * ones), np.empty(n)
+    assert peak_allocation(lambda: sine.evaluate_into(0.3, out)) < out.nbytes / 10
+
+
+def test_every_kind_knows_its_number_of_joints():
+    three = np.ones(3)
+    for dist in (Disturbance(3), Pulse(three, three, three), Step(three, three),
+                 Sine(three, three, three, three, three)):  # fmt: skip
+        assert dist.n == 3 and dist.evaluate_into(5.0, np.empty(3)).shape == (3,)
+
+
+def test_a_periodic_pulse_shorter_than_a_second_repeats():
+    """period 0.5 s, width 0.1 s from t = 0: on for tau mod 0.5 < 0.1."""
+    p = Pulse(np.array([1.0]), np.array([0.0]), np.array([0.1]), np.array([0.5]))
+    for t, on in ((0.05, 1.0), (0.3, 0.0), (0.55, 1.0), (0.75, 0.0), (0.5, 1.0)):
+        assert p(t)[0] == on, t
+
+
+def _margin(edge: float) -> float:
+    """constant_until stops 1e-9 relative (at least 1e-9 s) before a jump."""
+    return edge - 1e-9 * max(1.0, abs(edge))
+
+
+def test_constant_until_exactly_at_the_edges():
+    """At a jump time itself the next jump is the one that counts (or none)."""
+    one = np.array([1.0])
+    pulse = Pulse(one, np.array([0.5]), np.array([0.25]))
+    assert pulse.constant_until(0.0) == _margin(0.5)
+    assert pulse.constant_until(0.5) == _margin(0.75)  # switched on: off at 0.75
+    assert pulse.constant_until(0.75) == math.inf  # switched off for good
+    periodic = Pulse(one, np.array([0.0]), np.array([0.25]), np.array([1.0]))
+    assert periodic.constant_until(1.25) == _margin(2.0)  # off at 1.25: on again at 2
+    assert periodic.constant_until(1.0) == _margin(1.25)
+    assert periodic.constant_until(0.0) == _margin(0.25)
+    for width in (1.0, 1.5):  # as wide as the period or wider: on for good once started
+        always = Pulse(one, np.array([2.0]), np.array([width]), np.array([1.0]))
+        assert always.constant_until(0.0) == _margin(2.0)
+        assert always.constant_until(2.0) == math.inf
+        assert always.constant_until(7.3) == math.inf
+    step = Step(one, np.array([10.0]))
+    assert step.constant_until(0.0) == _margin(10.0) == 10.0 - 1e-8
+    assert step.constant_until(10.0) == math.inf
+    assert Step(one, np.array([0.5])).constant_until(0.0) == 0.5 - 1e-9
+
+
+@pytest.mark.parametrize(
+    ("cfg", "field"),
+    [
+        (C.PulseDisturbance(type="pulse", width=[1.0, 2.0]), "disturbance.width"),
+        (C.StepDisturbance(type="step", amplitude=[0.0, 1.0]), "disturbance.amplitude"),
+        (C.SineDisturbance(type="sine", phase=[1.0, 2.0]), "disturbance.phase"),
+    ],
+)
+def test_a_wrong_length_names_the_field_and_the_file(cfg, field, tmp_path):
+    path = tmp_path / "run.yaml"
+    with pytest.raises(ConfigError) as info:
+        make_disturbance(cfg, 3, path)
+    assert (info.value.field, info.value.file) == (field, path)

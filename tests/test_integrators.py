@@ -223,3 +223,76 @@ def test_generic_stepper_uses_derivative_fallback():
     stepper.advance(0.0, steps)
     t = steps * (h - 2e-9 * h)  # the stepper's nudged step h - 2 nudge
     np.testing.assert_allclose(stepper.x, [np.cos(t), -np.sin(t)], atol=1e-10)
+
+
+class _TimeVarying(Plant):
+    """x' = [x1, -x0 + t + U - d]: the generic stepper must pass every stage time on."""
+
+    n = 1
+
+    def derivative(self, t, x, U, d):
+        return np.array([x[1], -x[0] + t + U[0] - d[0]])
+
+
+def test_generic_stepper_passes_each_stage_time_to_the_plant():
+    plant, x0, U = _TimeVarying(), np.array([0.2, -0.1]), np.array([0.5])
+    dist = Sine(np.ones(1), np.ones(1), np.zeros(1), np.zeros(1), np.zeros(1))
+    stepper = plant.rk4_stepper(x0, H, dist)
+    stepper.set_input(U)
+    stepper.advance(3.0, 4)
+    np.testing.assert_allclose(
+        stepper.x, _reference(plant, x0, U, dist, 3.0, 4), rtol=1e-13, atol=1e-15
+    )
+
+
+class _JumpAt(Disturbance):
+    """d = 1 from T on (0 before); ``promise``: constant until T (the jump, exclusive),
+    else no promise at all (evaluated at every stage)."""
+
+    def __init__(self, T: float, promise: bool):
+        super().__init__(1)
+        self.T, self.promise = T, promise
+
+    def __call__(self, t):
+        return np.where(np.asarray(t)[..., None] >= self.T, 1.0, 0.0)
+
+    def constant_until(self, t: float) -> float:
+        if not self.promise:
+            return t
+        return self.T if t < self.T else np.inf
+
+
+def _stage_time(t0: float, step: int, c: float) -> float:
+    """Stage time c of RK4 step ``step`` from t0, exactly as the steppers compute it."""
+    nudge = 1e-9 * H
+    return t0 + step * H + nudge + c * (H - 2.0 * nudge)
+
+
+def _linear_plant():
+    """[q, v, c]: q' = v, v' = aba(tau = c) = c, c' = U - d, as SemiLinearRK4 matrices."""
+    A = np.zeros((3, 3))
+    A[0, 1] = 1.0
+    B = np.array([[0.0], [0.0], [1.0]])
+    T = np.array([[0.0, 0.0, 1.0]])
+    return A, B, T, (lambda model, data, q, v, tau: tau.copy(), None, None)
+
+
+@pytest.mark.parametrize("stepper", ["generic", "fused"])
+@pytest.mark.parametrize("c", [0.0, 0.5, 1.0])
+def test_a_disturbance_is_evaluated_again_at_the_end_of_its_promise(stepper, c):
+    """constant_until(t) = T promises d constant on [t, T) only: a stage exactly at T sees
+    the new value (the same state as with no promise at all)."""
+    T = _stage_time(1.0, 3, c)
+    x0, U = np.array([0.1, 0.2, 0.3]), np.array([0.5])
+    out = []
+    for dist in (_JumpAt(T, True), _JumpAt(T, False), _JumpAt(np.inf, False)):
+        if stepper == "fused":
+            A, B, Tm, aba = _linear_plant()
+            s = SemiLinearRK4(A, B, Tm, 1, aba, x0, H, dist)
+        else:
+            s = RK4(DoubleIntegrator(1), x0[:2], H, dist)
+        s.set_input(U)
+        s.advance(1.0, 6)
+        out.append(s.x.copy())
+    np.testing.assert_array_equal(out[0], out[1])
+    assert (out[0] != out[2]).any()  # the jump acted within the six steps

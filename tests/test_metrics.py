@@ -134,3 +134,27 @@ def test_short_runs_give_finite_metrics(n_samples):
     assert all(np.isfinite(v).all() for v in out.values())
     assert out["chattering"] == [0.0, 0.0, 0.0]
     np.testing.assert_allclose(out["iae"], [0.5 * (n_samples - 1) * DT] * 3)
+
+
+def test_the_error_is_q_d_minus_q():
+    """e = q_d - q on both signals nonzero: q_d = 2 q gives e = q (RMS, max and IAE of q)."""
+    q = np.column_stack([np.full(N, 0.5), np.full(N, -0.25), t / T])
+    zero = np.zeros((N, 3))
+    out = compute_metrics(t, q, 2 * q, zero, zero, np.full(3, 40.0), STEADY)
+    np.testing.assert_allclose(out["rms_error"][:2], [0.5, 0.25], rtol=1e-14)
+    np.testing.assert_allclose(out["max_abs_error_steady"], [0.5, 0.25, 1.0], rtol=1e-14)
+    np.testing.assert_allclose(out["iae"], [0.5 * T, 0.25 * T, T / 2], rtol=1e-13)
+
+
+def test_two_samples_divide_the_variation_by_their_spacing():
+    tt = np.array([0.0, 0.5])
+    U = np.array([[0.0, 1.0, 3.0], [2.0, -1.0, 3.0]])
+    np.testing.assert_allclose(metrics(U=U, tt=tt)["chattering"], [4.0, 4.0, 0.0], rtol=1e-15)
+
+
+def test_metric_units_fill_in_each_joints_unit():
+    from voltage_asmc.results.metrics import metric_units
+
+    assert metric_units("iae", ["rad", "m"]) == ["rad s", "m s"]
+    assert metric_units("rms_error", ["rad", "m"]) == ["rad", "m"]
+    assert metric_units("chattering", ["rad", "m"]) == ["V/s", "V/s"]

@@ -71,3 +71,14 @@ def test_delay_must_be_a_nonnegative_multiple_of_the_control_period(delay, match
         va.load_config(scara_config, {"simulation.input_delay": delay})
     assert str(scara_config.resolve()) in str(info.value)
     assert info.value.field == "simulation.input_delay"
+
+
+def test_from_config_takes_max_speed_and_names_a_list_as_a_tuple(scara_config):
+    cfg = va.load_config(scara_config, {"simulation.max_speed": 7.5})
+    opts = LoopOptions.from_config(cfg.simulation)
+    assert opts.max_speed == 7.5 and opts.joint_names is None
+    assert opts.names(2) == ["joint1", "joint2"]
+    named = LoopOptions(1.0, 1e-3, 1e-3, joint_names=["a", "b"])
+    assert named.joint_names == ("a", "b") and hash(named) == hash(
+        LoopOptions(1.0, 1e-3, 1e-3, joint_names=("a", "b"))
+    )

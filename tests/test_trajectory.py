@@ -104,3 +104,12 @@ def test_from_config_per_joint_and_errors():
         make_trajectory(CosineTrajectory(period=[28.0, 14.0]), 3)
     assert info.value.field == "trajectory.period"
     assert "trajectory.period" in str(info.value)
+
+
+@pytest.mark.parametrize("field", ["amplitude", "period", "offset"])
+def test_a_wrong_length_names_the_field_and_the_file(field, tmp_path):
+    path = tmp_path / "run.yaml"
+    with pytest.raises(ConfigError) as info:
+        make_trajectory(CosineTrajectory(**{field: [1.0, 2.0]}), 3, path)
+    assert (info.value.field, info.value.file) == (f"trajectory.{field}", path)
+    assert f"trajectory.{field}" in str(info.value) and str(path) in str(info.value)
