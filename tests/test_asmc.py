@@ -183,3 +183,26 @@ def test_compute_allocates_nothing_but_the_voltage_it_returns(basis):
     q, q_dot = rng.normal(size=(2, n))
     U = c.compute(0.1, q, q_dot, ref)
     assert peak_allocation(lambda: c.compute(0.1, q, q_dot, ref)) < 1.5 * U.nbytes
+
+
+def test_a_basis_that_ignores_out_still_drives_the_estimator():
+    """A user basis may return a new Psi instead of filling the buffer it is given: the
+    controller then copies it, and the laws are the same as with the built-in basis."""
+
+    class Fresh:
+        def __init__(self, inner):
+            self.inner, self.size = inner, inner.size
+
+        def evaluate(self, t, out=None):
+            return self.inner.evaluate(t)  # ignores out
+
+    ref = Reference(np.array([0.1, -0.2]), np.array([0.3, 0.1]), np.zeros(2), np.zeros(2))
+    own, fresh = make(2, terms=3), make(2, terms=3)
+    fresh.basis = Fresh(fresh.basis)
+    for k in range(3):
+        t, q = 0.5 + k * 1e-3, np.array([0.05 * k, -0.1])
+        np.testing.assert_array_equal(
+            fresh.compute(t, q, np.zeros(2), ref), own.compute(t, q, np.zeros(2), ref)
+        )
+    np.testing.assert_array_equal(fresh.P_hat, own.P_hat)
+    assert np.abs(own.P_hat).min() > 0

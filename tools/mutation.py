@@ -290,7 +290,9 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{module}: not run (budget spent)", flush=True)
                 continue
             ws = prepare_workspace(module, args.fresh)
-            print(f"{module}: {run_mutmut(ws, args.jobs, left)}", flush=True)
+            outcome = run_mutmut(ws, args.jobs, left)
+            hint = f" (see {ws / 'mutmut.log'})" if outcome == "failed" else ""
+            print(f"{module}: {outcome}{hint}", flush=True)
     equivalents = load_equivalents()
     results = [read_results(m, equivalents) for m in modules]
     print_report(results, verbose=not args.quiet)
