@@ -126,17 +126,21 @@ def test_a_controller_that_asks_gets_the_acceleration_with_the_held_voltage():
 
 
 class Offset:
-    """A sensor model: q + 0.01 and 2 q_dot; counts resets and keeps what it was given."""
+    """A sensor model: q + offset and 2 q_dot; counts resets and keeps what it was given.
+
+    The offset is drawn afresh in every process: the log's rows are np.empty, and memory
+    that a forked worker inherits may hold the rows of the same run made in its parent."""
 
     def __init__(self):
         self.resets, self.given = 0, []
+        self.offset = np.random.default_rng().uniform(0.01, 0.02)
 
     def reset(self):
         self.resets += 1
 
     def measure(self, q, q_dot):
         self.given.append((q.copy(), q_dot.copy()))
-        return q + 0.01, 2.0 * q_dot
+        return q + self.offset, 2.0 * q_dot
 
 
 def test_with_sensors_the_controller_sees_and_the_log_keeps_the_measurements():
@@ -147,7 +151,7 @@ def test_with_sensors_the_controller_sees_and_the_log_keeps_the_measurements():
     np.testing.assert_array_equal([g[0] for g in sensors.given], x[:, :2])
     np.testing.assert_array_equal([g[1] for g in sensors.given], x[:, 2:4])
     np.testing.assert_array_equal(sig["q"], x[:, :2])  # the plant's own q is logged too
-    np.testing.assert_array_equal(sig["q_meas"], x[:, :2] + 0.01)
+    np.testing.assert_array_equal(sig["q_meas"], x[:, :2] + sensors.offset)
     np.testing.assert_array_equal(sig["q_dot_meas"], 2.0 * x[:, 2:4])
     np.testing.assert_array_equal([s[1] for s in ctrl.seen], sig["q_meas"])
     np.testing.assert_array_equal([s[2] for s in ctrl.seen], sig["q_dot_meas"])
@@ -227,3 +231,18 @@ def test_the_log_by_itself():
     with pytest.raises(SimulationError, match="clashes with a plant signal") as info:
         clash.record(X0, np.ones(2), np.ones(2), X0[:2], X0[2:4], 0.5)
     assert info.value.time == 0.5
+
+
+class LateState(Recorder):
+    """Logs a state named like a plant block from its fourth sample on."""
+
+    def log_values(self):
+        return {"a": np.zeros(2)} if len(self.seen) > 3 else {}
+
+
+def test_a_clashing_state_stops_the_run_at_the_sample_it_first_appears():
+    ctx = ControllerContext(2, TS, np.full(2, 0.4))
+    opts = LoopOptions(N * TS, TS, TS)
+    with pytest.raises(SimulationError, match="state 'a' clashes") as info:
+        run_loop(Coupled(), LateState(ControllerParams(), ctx), TRAJ, D, ctx.U_max, X0, opts)
+    assert info.value.time == pytest.approx(3 * TS, abs=1e-15)
