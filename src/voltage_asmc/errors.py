@@ -9,7 +9,32 @@ prints ``str(error)`` (one paragraph, no traceback) and exits with
 
 from __future__ import annotations
 
+import reprlib
 from pathlib import Path
+from typing import Any
+
+#: the most characters of a user's input that a message repeats
+ECHO_CHARS = 80
+#: the longest reason a message gives (one paragraph)
+REASON_CHARS = 600
+
+_echo = reprlib.Repr()
+_echo.maxstring = _echo.maxother = ECHO_CHARS
+_echo.maxlist = _echo.maxtuple = _echo.maxdict = _echo.maxset = 8
+_echo.maxlevel = 3
+
+
+def echo(value: Any) -> str:
+    """``repr(value)`` cut to about :data:`ECHO_CHARS` characters on one line, for a
+    message that repeats a user's input (which may be a huge or deeply nested value)."""
+    text = " ".join(_echo.repr(value).split())
+    return text if len(text) <= ECHO_CHARS + 10 else text[:ECHO_CHARS] + "..."
+
+
+def _one_paragraph(text: str) -> str:
+    """``text`` on one line, at most :data:`REASON_CHARS` characters."""
+    text = " ".join(str(text).split())
+    return text if len(text) <= REASON_CHARS else text[: REASON_CHARS - 3] + "..."
 
 
 class VoltageAsmcError(ValueError):
@@ -29,13 +54,14 @@ class ConfigError(VoltageAsmcError):
 
     def __init__(self, reason: str, field: str | None = None, file: str | Path | None = None):
         self.file = None if file is None else Path(file)
-        self.field = field
-        self.reason = reason
+        # a field is a dotted key, which may be a user's (unknown, huge) key
+        self.field = field if field is None or len(field) <= 120 else field[:117] + "..."
+        self.reason = reason = _one_paragraph(reason)
         where = []
         if self.file is not None:
             where.append(f"{self.file}")
-        if field:
-            where.append(f"field '{field}'")
+        if self.field:
+            where.append(f"field '{self.field}'")
         prefix = ", ".join(where)
         super().__init__(f"{prefix}: {reason}" if prefix else reason)
 

@@ -25,10 +25,11 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from ..errors import ConfigError
+from ..errors import ConfigError, echo
 from .messages import format_validation_error
 from .schema import PATH_FIELDS, Config
 from .tune import check_tune_duration
+from .yaml_reader import load_yaml_file, parse_yaml, yaml_problem
 
 #: the key of a config (or sweep file) that names the config it extends
 BASE = "base"
@@ -40,21 +41,15 @@ Overrides = list[str] | dict[str, Any] | None
 
 
 def read_yaml(path: Path) -> dict:
-    """The top-level mapping of a YAML file (an empty file is ``{}``).
+    """The top-level mapping of a YAML file (an empty file is ``{}``), read by
+    :func:`~voltage_asmc.config.yaml_reader.load_yaml_file` (bounded size and depth,
+    duplicate keys refused).
 
     Raises:
         ConfigError: a missing file, malformed YAML (with its line and column), or a
             top level that is not a mapping.
     """
-    if not path.is_file():
-        raise ConfigError(f"config file not found ({path.resolve()})", None, path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError(f"malformed YAML{where}: {problem}", None, path) from None
+    data = load_yaml_file(path)
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -76,7 +71,7 @@ def resolve_base(value: Any, file: Path | None) -> Path:
     """
     if not isinstance(value, str) or not value.strip():
         raise ConfigError(
-            f"must be the path of a config file (relative to this one), got {value!r}",
+            f"must be the path of a config file (relative to this one), got {echo(value)}",
             BASE,
             file,
         )
@@ -174,16 +169,18 @@ def parse_override(text: str) -> tuple[str, Any]:
     """Split ``key.path=value``; the value is parsed as YAML (``[1,2,3]``, ``5``, ``none``)."""
     if "=" not in text:
         raise ConfigError(
-            f"--set expects key.path=value (e.g. controller.lambda=5), got {text!r}", "--set"
+            f"--set expects key.path=value (e.g. controller.lambda=5), got {echo(text)}", "--set"
         )
     key, raw = text.split("=", 1)
     key = key.strip()
     if not key or any(not part for part in key.split(".")):
-        raise ConfigError(f"--set expects key.path=value, got {text!r}", "--set")
+        raise ConfigError(f"--set expects key.path=value, got {echo(text)}", "--set")
     try:
-        value = yaml.safe_load(raw)
+        value = parse_yaml(raw)
     except yaml.YAMLError as exc:
-        raise ConfigError(f"--set {key}: value {raw!r} is not valid YAML ({exc})", key) from None
+        raise ConfigError(
+            f"--set {key}: the value {echo(raw)} is not valid YAML ({yaml_problem(exc)})", key
+        ) from None
     return key, value
 
 

@@ -15,6 +15,9 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from ..errors import echo
+from .fields import FieldValueError
+
 #: the parts pydantic puts into an error location for union members, which are not fields
 _UNION_MEMBERS = ("float", "int", "str", "bool", "constrained-float", "constrained-int")
 _UNION_PREFIXES = ("list[", "function-", "nullable[", "literal[")
@@ -27,14 +30,15 @@ def allowed_keys(model: type[BaseModel]) -> list[str]:
 
 def unknown_key_message(key: str, allowed: list[str]) -> str:
     """'unknown key X; did you mean Y? Allowed keys: ...'"""
-    close = difflib.get_close_matches(key, allowed, n=1, cutoff=0.5)
+    close = difflib.get_close_matches(key[:100], allowed, n=1, cutoff=0.5)
     hint = f"; did you mean '{close[0]}'?" if close else "."
-    return f"unknown key '{key}'{hint} Allowed keys: {', '.join(allowed)}"
+    shown = key if len(key) <= 60 else echo(key)
+    return f"unknown key '{shown}'{hint} Allowed keys: {', '.join(allowed)}"
 
 
 def unknown_type_message(name: str, allowed: list[str]) -> str:
     """'unknown type X; allowed: 'a', 'b'' for the ``type`` of a registered kind."""
-    return f"unknown type {name!r}; allowed: {', '.join(repr(a) for a in allowed)}"
+    return f"unknown type {echo(name)}; allowed: {', '.join(repr(a) for a in allowed)}"
 
 
 def format_validation_error(
@@ -56,6 +60,9 @@ def format_validation_error(
     # (a bad list element beats "not a number" for a list input)
     err = max(exc.errors(), key=lambda e: len(e["loc"]))
     loc = tuple(err["loc"])
+    blamed = err.get("ctx", {}).get("error")
+    if isinstance(blamed, FieldValueError):  # a check across keys that names its key
+        loc = (*loc, blamed.field)
     field = _dotted([*(prefix.split(".") if prefix else []), *(p for p in loc if not _is_label(p))])
     kind = err["type"]
     if kind == "extra_forbidden":
@@ -65,7 +72,7 @@ def format_validation_error(
     if kind == "union_tag_invalid":
         ctx = err.get("ctx", {})
         return field + ".type" if not field.endswith("type") else field, (
-            f"unknown type {ctx.get('tag')!r}; allowed: {ctx.get('expected_tags')}"
+            f"unknown type {echo(ctx.get('tag'))}; allowed: {ctx.get('expected_tags')}"
         )
     if kind == "union_tag_not_found":
         return (
@@ -76,8 +83,23 @@ def format_validation_error(
     msg = err["msg"].removeprefix("Value error, ")
     if kind.startswith("greater_than") or kind.startswith("less_than"):
         msg = f"must be {msg.lower().replace('input should be ', '')} (non-physical value)"
-    shown = "" if isinstance(value, dict) else f", got {value!r}"
+    elif kind == "finite_number":
+        msg = "must be a finite number (.inf and .nan are not allowed)"
+    elif kind in ("float_type", "int_type") and isinstance(value, bool):
+        msg = "must be a number, not a boolean"
+    shown = "" if isinstance(value, dict) else f", got {_shown(value)}"
     return field, f"{msg}{shown}"
+
+
+def _shown(value: Any) -> str:
+    """A value as the user wrote it in YAML where that differs from Python's repr."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and value != value:
+        return ".nan"
+    if isinstance(value, float) and abs(value) == float("inf"):
+        return ".inf" if value > 0 else "-.inf"
+    return echo(value)
 
 
 def _dotted(parts: list[Any]) -> str:

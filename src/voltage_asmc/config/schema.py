@@ -32,13 +32,18 @@ from pydantic import (
     model_validator,
 )
 
+from ..errors import echo
+from .budget import check_run_length
 from .fields import (
     DEFAULT_CONTROLLER,
+    FieldValueError,
+    Integer,
     NonNegative,
     PerJoint,
     PerJointNonNegative,
     PerJointPositive,
     Positive,
+    Real,
     Section,
 )
 from .tune import TuneConfig
@@ -49,8 +54,8 @@ class RobotConfig(Section):
 
     urdf: str | None = None
     example_robot_data: str | None = None
-    joints: list[str] | None = None
-    locked: dict[str, float] = Field(default_factory=dict)
+    joints: list[str] | None = Field(None, min_length=1)
+    locked: dict[str, Real] = Field(default_factory=dict)  # [rad or m]
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotConfig:
@@ -133,7 +138,7 @@ class SimulationConfig(Section):
     max_speed: Positive = 1e3  # divergence guard on |q_dot| [rad/s or m/s]
     # keep every k-th control sample in the log (and the last one): bounds memory on long
     # runs; metrics are computed from the kept samples
-    log_every: int = Field(1, ge=1)
+    log_every: Integer = Field(1, ge=1, le=10**9)
     # Remark 1: the voltage computed at t_k is applied at t_k + input_delay [s], a multiple
     # of control_period (0: no delay); zero voltage is applied before the first arrives
     input_delay: NonNegative = 0.0
@@ -141,25 +146,39 @@ class SimulationConfig(Section):
     @model_validator(mode="after")
     def _step_divides_period(self) -> SimulationConfig:
         if self.step > self.control_period * (1 + 1e-12):
-            raise ValueError(
-                f"step ({self.step:g} s) must be <= control_period ({self.control_period:g} s)"
+            raise FieldValueError(
+                "step",
+                f"step ({self.step:g} s) must be <= simulation.control_period "
+                f"({self.control_period:g} s)",
             )
+        # the run's length first: the ratios below may not be representable otherwise
+        check_run_length(self.duration, self.control_period, self.step, self.log_every)
         ratio = self.control_period / self.step
         if abs(ratio - round(ratio)) > 1e-9 * ratio:
-            raise ValueError(
+            raise FieldValueError(
+                "step",
                 f"control_period / step must be an integer, got {ratio:g} "
-                f"(control_period={self.control_period:g} s, step={self.step:g} s)"
+                f"(control_period={self.control_period:g} s, step={self.step:g} s)",
             )
         if self.duration < self.control_period:
-            raise ValueError("duration must be at least one control_period")
+            raise FieldValueError(
+                "duration",
+                f"duration ({self.duration:g} s) must be at least one simulation.control_period "
+                f"({self.control_period:g} s)",
+            )
         return self
 
     @field_validator("input_delay")
     @classmethod
     def _delay_in_periods(cls, value: float, info: ValidationInfo) -> float:
-        period = info.data.get("control_period")
-        if period is None:  # control_period itself is invalid (reported on its own)
+        period, duration = info.data.get("control_period"), info.data.get("duration")
+        if period is None or duration is None:  # reported on their own
             return value
+        if value > duration:
+            raise ValueError(
+                f"input_delay ({value:g} s) is longer than the run (simulation.duration "
+                f"{duration:g} s): no voltage would reach the plant"
+            )
         delay = value / period
         if abs(delay - round(delay)) > 1e-9 * max(1.0, delay):
             raise ValueError(
@@ -204,8 +223,8 @@ class PayloadConfig(Section):
     link: str
     mass: Positive  # [kg]
     time: NonNegative = 0.0  # [s], applied at the first control sample t_k >= time
-    com: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    inertia: list[float] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    com: list[Real] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
+    inertia: list[Real] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
 
     @field_validator("com")
     @classmethod
@@ -260,7 +279,7 @@ class SensorsConfig(Section):
     counts_per_rev: PerJointNonNegative = 0.0
     metres_per_count: PerJointNonNegative = 0.0
     noise_std: PerJointNonNegative = 0.0  # Gaussian noise on q [rad | m]
-    seed: int = 0  # of the noise generator (reproducible runs)
+    seed: Integer = Field(0, ge=0)  # of the noise generator (reproducible runs)
     # the velocity the controller sees: true / measured (exact), filtered (first-order
     # low-pass of the backward difference of the measured q), levant (robust exact
     # differentiator, first order)
@@ -270,7 +289,7 @@ class SensorsConfig(Section):
     levant_L: PerJointPositive | None = None
     levant_lambda1: Positive = 1.5
     levant_lambda0: Positive = 1.1
-    levant_substeps: int = Field(1, ge=1)  # Euler steps per control period
+    levant_substeps: Integer = Field(1, ge=1, le=1000)  # Euler steps per control period
 
     @field_validator("velocity", mode="before")
     @classmethod
@@ -320,7 +339,7 @@ class Config(Section):
             if block is not None and not isinstance(block, dict):
                 raise ValueError(
                     f"the gains of '{name}' must be a mapping of gain names to values ({hint}), "
-                    f"got {block!r}"
+                    f"got {echo(block)}"
                 )
         return value
 

@@ -15,7 +15,7 @@ from typing import Any, Literal
 from pydantic import Field, ValidationError, model_validator
 
 from ..errors import ConfigError
-from .fields import NonNegative, PerJointPositive, Positive, Section
+from .fields import Integer, NonNegative, PerJointPositive, Positive, Real, Section
 from .messages import allowed_keys, format_validation_error, unknown_key_message
 
 
@@ -23,8 +23,8 @@ class TuneRange(Section):
     """One tuned gain: ``{low: 1, high: 50, log: true}``; ``type: int`` for
     integer gains (e.g. ``controller.terms``)."""
 
-    low: float
-    high: float
+    low: Real
+    high: Real
     log: bool = False
     type: Literal["float", "int"] = "float"
 
@@ -71,9 +71,9 @@ class TuneConfig(Section):
 
     params: dict[str, dict[str, Any]] = Field(min_length=1)
     weights: TuneWeights = Field(default_factory=TuneWeights)
-    trials: int = Field(50, ge=1)
-    seed: int = Field(0, ge=0)
-    startup_trials: int = Field(10, ge=1)  # random trials before TPE models the cost
+    trials: Integer = Field(50, ge=1, le=1_000_000)
+    seed: Integer = Field(0, ge=0, le=2**32 - 1)  # numpy's legacy seeds are 32-bit
+    startup_trials: Integer = Field(10, ge=1, le=1_000_000)  # random trials before TPE models
     duration: Positive | None = None  # [s]; default: simulation.duration
     penalty: Positive = 1000.0  # cost of a failed / diverging trial [-]
     reference: TuneReference | None = None

@@ -23,7 +23,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..config.fields import PerJointNonNegative, PerJointPositive
+from ..config.fields import Integer, PerJointNonNegative, PerJointPositive, Positive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 from .basis import BASES, make_basis
@@ -37,9 +37,9 @@ class ASMCParams(SwitchingParams):
     theta: PerJointNonNegative = 750.0  # Legendre coefficient rate, erratum 2
     vartheta: PerJointNonNegative = 1.0  # eps_hat adaptation rate, eq. (27)
     k: PerJointNonNegative = 1.0  # robust term gain, eq. (25) [V s/rad]
-    omega0: float = Field(math.pi / 14, gt=0)  # x = sin(omega0 t) [rad/s]
+    omega0: Positive = math.pi / 14  # x = sin(omega0 t) [rad/s]
     # m: polynomial degree (zeta_0..zeta_m) or, for fourier, the number of harmonics
-    terms: int = Field(4, ge=0, le=50)
+    terms: Integer = Field(4, ge=0, le=50)
     basis: Literal[tuple(BASES)] = "legendre"  # type: ignore[valid-type]
 
 

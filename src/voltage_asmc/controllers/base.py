@@ -26,9 +26,9 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, model_validator
 
-from ..config.fields import broadcast
+from ..config.fields import NonNegative, broadcast
 from .switching import Switching, make_switch
 
 
@@ -49,7 +49,7 @@ class GainError(ValueError):
 class ControllerParams(BaseModel):
     """Base of every controller's gain model (unknown keys are errors)."""
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
 
 
 class SwitchingParams(ControllerParams):
@@ -60,7 +60,7 @@ class SwitchingParams(ControllerParams):
     """
 
     switching: Switching = "sign"
-    phi: float = Field(0.0, ge=0)
+    phi: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _layer_width(self):

@@ -38,9 +38,8 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
 
-from ..config.fields import PerJointNonNegative, PerJointPositive
+from ..config.fields import PerJointNonNegative, PerJointPositive, Positive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 
@@ -54,7 +53,7 @@ class DSMCParams(SwitchingParams):
     b2: PerJointNonNegative = 400.0  # sigma_2 weight on int(sigma_1) [1/s^2]
     L: PerJointNonNegative = 10.0  # L_dsmc, switching gain of U_dot [V/s]
     acceleration: Literal["measured", "filtered"] = "measured"  # e_ddot source for sigma_2
-    filter_time_constant: float = Field(0.002, gt=0)  # tau of the filtered derivative [s]
+    filter_time_constant: Positive = 0.002  # tau of the filtered derivative [s]
     anti_windup: bool = False  # clamp U_DSMC to +-U_max (the paper does not)
 
 
