@@ -54,8 +54,29 @@ class RobotConfig(Section):
 
     urdf: str | None = None
     example_robot_data: str | None = None
-    joints: list[str] | None = Field(None, min_length=1)
+    joints: list[str] | None = None
     locked: dict[str, Real] = Field(default_factory=dict)  # [rad or m]
+    # position limits [lower, upper] [rad or m] replacing the URDF's, per actuated joint
+    limits: dict[str, list[Real]] = Field(default_factory=dict)
+
+    @field_validator("joints")
+    @classmethod
+    def _some_joint(cls, value: list[str] | None) -> list[str] | None:
+        if value is not None and not value:
+            raise ValueError(
+                "must name at least one joint (leave it out to actuate every movable joint)"
+            )
+        return value
+
+    @field_validator("limits")
+    @classmethod
+    def _limit_pairs(cls, value: dict[str, list[float]]) -> dict[str, list[float]]:
+        for name, pair in value.items():
+            if len(pair) != 2 or not pair[0] <= pair[1]:
+                raise FieldValueError(
+                    name, f"must be [lower, upper] with lower <= upper, got {echo(pair)}"
+                )
+        return value
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotConfig:
@@ -153,18 +174,18 @@ class SimulationConfig(Section):
             )
         # the run's length first: the ratios below may not be representable otherwise
         check_run_length(self.duration, self.control_period, self.step, self.log_every)
+        if self.duration < self.control_period:
+            raise FieldValueError(
+                "duration",
+                f"duration ({self.duration:g} s) must be at least one simulation.control_period "
+                f"({self.control_period:g} s)",
+            )
         ratio = self.control_period / self.step
         if abs(ratio - round(ratio)) > 1e-9 * ratio:
             raise FieldValueError(
                 "step",
                 f"control_period / step must be an integer, got {ratio:g} "
                 f"(control_period={self.control_period:g} s, step={self.step:g} s)",
-            )
-        if self.duration < self.control_period:
-            raise FieldValueError(
-                "duration",
-                f"duration ({self.duration:g} s) must be at least one simulation.control_period "
-                f"({self.control_period:g} s)",
             )
         return self
 
