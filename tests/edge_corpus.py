@@ -25,6 +25,8 @@ SCARA = ROOT / "configs" / "scara.yaml"
 TUNE = ROOT / "configs" / "tune-scara.yaml"
 #: a short run: every simulate case of the corpus takes a few milliseconds
 SHORT = ["simulation.duration=0.01"]
+#: simulate without figures and animation (they have their own tests)
+QUIET = ["--no-html", "--no-plots"]
 #: the longest output a refusal may print [characters]
 MAX_OUTPUT = 1500
 

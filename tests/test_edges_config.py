@@ -15,6 +15,7 @@ import time
 import pytest
 
 from edge_corpus import (
+    QUIET,
     SCARA,
     SHORT,
     TUNE,
@@ -64,9 +65,7 @@ def test_non_finite_is_refused_by_validate_and_simulate(field, base, pre, value,
     code, out, err = run(["validate", base, *args], capfd)
     assert_refused(code, out, err, field)
     target = tmp_path / "out"
-    code_s, out_s, err_s = run(
-        ["simulate", base, *args, "--out", target, "--no-html", "--no-plots"], capfd
-    )
+    code_s, out_s, err_s = run(["simulate", base, *args, "--out", target, *QUIET], capfd)
     assert_refused(code_s, out_s, err_s, field)
     assert err_s == err and not target.exists()
 
@@ -106,9 +105,7 @@ def test_finite_extremes_end_cleanly(field, base, pre, value, tmp_path, capfd):
     assert_clean(code_v, out, err)
     target = tmp_path / "out"
     start = time.perf_counter()
-    code, out, err = run(
-        ["simulate", base, *args, "--out", target, "--no-html", "--no-plots"], capfd
-    )
+    code, out, err = run(["simulate", base, *args, "--out", target, *QUIET], capfd)
     assert time.perf_counter() - start < 30
     assert_clean(code, out, err)
     assert (code == 2) == (code_v == 2), (code_v, code, err)
@@ -220,7 +217,5 @@ def test_validate_ok_means_simulate_runs(sets, tmp_path, capfd):
     args = overrides([*SHORT, *sets])
     code, _, err = run(["validate", SCARA, *args], capfd)
     assert code == 0, err
-    code, _, err = run(
-        ["simulate", SCARA, *args, "--out", tmp_path / "o", "--no-html", "--no-plots"], capfd
-    )
+    code, _, err = run(["simulate", SCARA, *args, "--out", tmp_path / "o", *QUIET], capfd)
     assert code in (0, 3) and "Traceback" not in err, err
