@@ -219,3 +219,120 @@ def test_validate_ok_means_simulate_runs(sets, tmp_path, capfd):
     assert code == 0, err
     code, _, err = run(["simulate", SCARA, *args, "--out", tmp_path / "o", *QUIET], capfd)
     assert code in (0, 3) and "Traceback" not in err, err
+
+
+# --------------------------------------------------------------------------- YAML
+
+
+def _bomb(levels: int = 9) -> str:
+    """The 'billion laughs': each level a list of ten aliases of the one above."""
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
+    for i in range(1, levels):
+        refs = ", ".join([f"*a{i - 1}"] * 10)
+        lines.append(f"a{i}: &a{i} [{refs}]")
+    return "\n".join(lines) + f"\nmotors: {{R: *a{levels - 1}}}\n"
+
+
+SCARA_TEXT = SCARA.read_text()
+YAML_CASES = {
+    "duplicate section": (
+        f"base: {SCARA}\ncontroller: {{lambda: 5}}\nmotors: {{R: 1}}\ncontroller: {{k: 2}}\n",
+        ["duplicate key 'controller'", "lines 2 and 4"],
+    ),
+    "duplicate nested key": (
+        f"base: {SCARA}\nmotors:\n  R: 1\n  L: 0.001\n  R: 2\n",
+        ["duplicate key 'R'", "lines 3 and 5"],
+    ),
+    "duplicate key in a flow mapping": (
+        f"base: {SCARA}\nmotors: {{R: 1, R: 2}}\n",
+        ["duplicate key 'R'", "line 2"],
+    ),
+    "deep flow nesting": (f"base: {SCARA}\nx: " + "[" * 5000 + "]" * 5000 + "\n", ["nested"]),
+    "deep block nesting": (
+        "".join(f"{' ' * i}k{i}:\n" for i in range(900)) + " " * 900 + "v: 1\n",
+        ["nested more than"],
+    ),
+    "alias bomb": (_bomb(), ["expands to more than"]),
+    "recursive alias": ("motors: &m {R: *m}\n", ["alias"]),
+    "python tag": ("robot: !!python/object/apply:os.system ['true']\n", ["constructor"]),
+    "tab indentation": ("robot:\n\turdf: x\n", ["malformed YAML at line 2"]),
+    "list at the top": ("- robot\n- motors\n", ["top level must be a mapping"]),
+    "unclosed flow": ("motors: {R: 1\n", ["malformed YAML"]),
+}
+
+
+@pytest.mark.parametrize("name", list(YAML_CASES))
+def test_hostile_yaml_is_one_short_message(name, tmp_path, capfd):
+    text, words = YAML_CASES[name]
+    cfg = tmp_path / "hostile.yaml"
+    cfg.write_text(text)
+    start = time.perf_counter()
+    code, out, err = run(["validate", cfg], capfd)
+    assert time.perf_counter() - start < 10
+    assert_refused(code, out, err, None)
+    assert str(cfg) in err and all(w in err for w in words), err
+
+
+@pytest.mark.parametrize(
+    "name, data, words",
+    [
+        ("binary", b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR" + bytes(range(256)), ["not a YAML text"]),
+        ("utf-16 without a byte-order mark", SCARA_TEXT.encode("utf-16-le"), ["not a YAML text"]),
+        ("latin-1", "robot: {urdf: caf\xe9.urdf}\n".encode("latin-1"), ["0xe9 is not UTF-8"]),
+        ("over a megabyte", b"# " + b"x" * (1 << 20) + b"\n", ["MB", "at most 1024 kB"]),
+        ("a NUL byte", b"robot:\x00 {}\n", ["not a YAML text"]),
+    ],
+)
+def test_files_that_are_not_yaml_text(name, data, words, tmp_path, capfd):
+    cfg = tmp_path / "not-yaml.yaml"
+    cfg.write_bytes(data)
+    code, out, err = run(["validate", cfg], capfd)
+    assert_refused(code, out, err, None)
+    assert all(w in err for w in words), err
+
+
+def test_utf16_with_a_byte_order_mark_is_read(tmp_path, capfd):
+    cfg = tmp_path / "utf16.yaml"
+    cfg.write_bytes(SCARA_TEXT.replace("../urdf/", f"{SCARA.parents[1]}/urdf/").encode("utf-16"))
+    code, out, _ = run(["validate", cfg], capfd)
+    assert code == 0 and "OK" in out
+
+
+@pytest.mark.parametrize("kind", ["directory", "missing"])
+def test_a_config_that_is_not_a_file(kind, tmp_path, capfd):
+    path = tmp_path / "cfg.yaml"
+    if kind == "directory":
+        path.mkdir()
+    code, out, err = run(["validate", path], capfd)
+    assert_refused(code, out, err, None)
+    assert ("not a regular file" if kind == "directory" else "not found") in err
+
+
+def test_a_hostile_base_is_named(tmp_path, capfd):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("motors: {R: 1, R: 2}\n")
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text("base: bad.yaml\n")
+    code, out, err = run(["validate", cfg], capfd)
+    assert_refused(code, out, err, None)
+    assert str(bad) in err and "duplicate key 'R'" in err
+
+
+@pytest.mark.parametrize(
+    "value, field",
+    [
+        ("motors={R: 1, R: 2}", "motors"),
+        ("motors.R=" + "x" * 100_000, "motors.R"),
+        ("motors.R=[" + ", ".join(["1"] * 20_000) + "]", "motors.R"),
+        ("motors." + "k" * 10_000 + "=1", "motors." + "k" * 20),
+        ("controller.type=" + "p" * 50_000, "controller.type"),
+        ("disturbance.amplitude=[" * 3000 + "]" * 3000, "disturbance.amplitude"),
+    ],
+    ids=["duplicate", "long string", "long list", "long key", "long type", "deep value"],
+)
+def test_huge_values_give_bounded_messages(value, field, capfd):
+    """Whatever the size of the input, the message repeats at most a few hundred
+    characters of it."""
+    code, out, err = run(["validate", SCARA, "--set", value], capfd)
+    assert_refused(code, out, err, field)
+    assert len(err) < 800

@@ -32,7 +32,7 @@ def unknown_key_message(key: str, allowed: list[str]) -> str:
     """'unknown key X; did you mean Y? Allowed keys: ...'"""
     close = difflib.get_close_matches(key[:100], allowed, n=1, cutoff=0.5)
     hint = f"; did you mean '{close[0]}'?" if close else "."
-    shown = key if len(key) <= 60 else echo(key)
+    shown = key if len(key) <= 60 else key[:57] + "..."
     return f"unknown key '{shown}'{hint} Allowed keys: {', '.join(allowed)}"
 
 

@@ -127,14 +127,24 @@ def parse_yaml(text: str | bytes) -> Any:
 def yaml_problem(exc: yaml.YAMLError) -> str:
     """'malformed YAML at line L, column C: problem' (one line) of a PyYAML error."""
     if isinstance(exc, yaml.reader.ReaderError):
+        if isinstance(exc.character, int):  # bytes that do not decode
+            what = f"byte 0x{exc.character:02x} is not {exc.encoding.upper()} ({exc.reason})"
+        else:
+            what = f"character {exc.character!r}: {exc.reason}"
         return (
-            f"not a YAML text file (UTF-8, or UTF-16 with a byte-order mark): {exc.reason} "
-            f"at byte {exc.position}"
+            f"not a YAML text file (UTF-8, or UTF-16 with a byte-order mark): {what}, at "
+            f"position {exc.position}"
         )
     mark = getattr(exc, "problem_mark", None)
     where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
     problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    return f"malformed YAML{where}: {problem}"
+    # the scanner and parser find bad syntax; the composer and constructor, bad content
+    bad = (
+        "invalid"
+        if isinstance(exc, yaml.composer.ComposerError | yaml.constructor.ConstructorError)
+        else "malformed"
+    )
+    return f"{bad} YAML{where}: {problem}"
 
 
 def load_yaml_file(path: Path) -> Any:

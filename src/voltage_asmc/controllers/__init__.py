@@ -14,7 +14,7 @@ import difflib
 import warnings
 from typing import Any
 
-from ..errors import ConfigError
+from ..errors import ConfigError, echo
 from .base import Controller, ControllerContext, ControllerParams, GainError, Reference
 
 REGISTRY: dict[str, type[Controller]] = {}
@@ -35,10 +35,12 @@ def controller_class(name: str, field: str = "controller.type", file=None) -> ty
     """The registered controller ``name``; else a :class:`ConfigError` naming ``field``
     with a did-you-mean and the available names."""
     if name not in REGISTRY:
-        close = difflib.get_close_matches(name, REGISTRY, n=1)
+        close = difflib.get_close_matches(str(name)[:100], REGISTRY, n=1)
         hint = f" Did you mean '{close[0]}'?" if close else ""
         raise ConfigError(
-            f"unknown controller '{name}'.{hint} Available: {', '.join(available())}", field, file
+            f"unknown controller {echo(name)}.{hint} Available: {', '.join(available())}",
+            field,
+            file,
         )
     return REGISTRY[name]
 
