@@ -383,6 +383,8 @@ class Config(Section):
         if self.robot.urdf is not None:
             data["robot"]["urdf"] = str(self.resolve_path(self.robot.urdf))
         data["output"]["dir"] = str(self.resolve_path(self.output.dir))
+        if not self.robot.limits:  # the URDF's own limits
+            data["robot"].pop("limits", None)
         if not self.controllers:
             data.pop("controllers", None)
         if self.tune is None:
