@@ -6,7 +6,7 @@
 (:mod:`voltage_asmc.controllers.gains`). This module puts the three together, so
 that a bad value anywhere in a config is reported when it is loaded (by
 ``voltage-asmc validate`` too), not when the run starts. Lengths of per-joint lists
-are checked later, when the robot is known (:func:`voltage_asmc.sim.simulator.build`).
+are checked later, when the robot is known (:func:`voltage_asmc.sim.setup.build`).
 """
 
 from __future__ import annotations
