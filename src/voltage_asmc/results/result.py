@@ -22,6 +22,12 @@ import yaml
 from .atomic import atomic_dir
 from .signals import SIGNALS, joint_units
 
+#: the first lines of a result's config.yaml
+CONFIG_HEADER = (
+    "# The resolved config of this run (every gain and parameter). Its paths are absolute,\n"
+    "# so `voltage-asmc simulate config.yaml` repeats the run from any folder.\n"
+)
+
 
 @dataclass
 class Result:
@@ -80,7 +86,8 @@ class Result:
     def write(self, folder: Path) -> None:
         """Write the four files into an existing ``folder`` (not atomic by itself)."""
         folder = Path(folder)
-        (folder / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
+        text = yaml.safe_dump(self.config, sort_keys=False)
+        (folder / "config.yaml").write_text(CONFIG_HEADER + text)
         meta = {
             "units": self.units,
             "joint_names": self.joint_names,

@@ -82,7 +82,10 @@ class EventSchedule:
         for ev in reversed(list(events)):
             ev.undo()
         self._pending = sorted(events, key=lambda ev: ev.time)
-        self._samples = [int(np.ceil(ev.time / control_period - 1e-9)) for ev in self._pending]
+        # a change after the run's end (even at 1e308 s) never comes: cap its sample
+        self._samples = [
+            int(min(np.ceil(ev.time / control_period - 1e-9), 2**62)) for ev in self._pending
+        ]
         self._next = 0
         self.next_sample = self._samples[0] if self._pending else -1
 
@@ -105,7 +108,7 @@ class DivergenceGuard:
 
     def __init__(self, max_speed: float, names: list[str], n: int):
         self.max_speed = max_speed  # [rad/s or m/s]
-        self.bound = max_speed**2
+        self.bound = min(max_speed, 1e150) ** 2  # a larger square overflows a float
         self.names, self.n = names, n
 
     def check(self, x: np.ndarray, t: float) -> None:

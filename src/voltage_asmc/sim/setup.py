@@ -1,8 +1,10 @@
 """Build a closed loop from a config: robot, motors, plant, controller, reference,
 disturbance, sensors, plant events and the initial state, in data-flow order.
 
-The reference and the initial q are checked against the joints' URDF limits here, so
-that a bad config fails before anything runs.
+Everything a config can be refused for once its robot is known is checked here
+(:mod:`voltage_asmc.sim.checks`: the reference and q0 inside the joints' limits, a finite
+reference, a log that fits in memory), so that a bad config fails before anything runs,
+in ``validate`` as in ``simulate``.
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from ..model.plant import ElectricRobot, Plant
 from ..model.robot import Robot
 from ..signals.disturbance import Disturbance, make_disturbance
 from ..signals.sensors import Sensors, make_sensors
-from ..signals.trajectory import make_trajectory
+from ..signals.trajectory import TRAJECTORIES, make_trajectory
+from .checks import check_limits, check_setup
 
 
 @dataclass
@@ -41,6 +44,8 @@ class Setup:
     sensors: Sensors | None = None
     #: plant changes during the run (``plant.payload``)
     events: list[PlantEvent] = field(default_factory=list)
+    #: what is suspicious but runs (an impossible link inertia), one sentence each
+    warnings: list[str] = field(default_factory=list)
 
 
 def build(config: Config, robot: Robot | None = None) -> Setup:
@@ -64,7 +69,7 @@ def build(config: Config, robot: Robot | None = None) -> Setup:
         controller = build_controller(config, ctx)
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
-    _check_limits(robot, traj, q0, src)
+    check_limits(robot, TRAJECTORIES.params(config.trajectory, src), traj, q0, src)
     # the plant simulates the robot as changed by the 'plant:' section
     pc = config.plant
     try:
@@ -81,26 +86,6 @@ def build(config: Config, robot: Robot | None = None) -> Setup:
     except ConfigError as exc:
         raise exc.with_file(src) if src else exc from None
     x0 = plant.initial_state(q0, v0, {"Ia": i0})
-    return Setup(config, robot, motors, plant, controller, traj, dist, x0, sensors, events)
-
-
-def _check_limits(robot: Robot, traj, q0: np.ndarray, src) -> None:
-    """Raise a ConfigError if the reference's range or q0 [rad|m] leaves a joint's URDF
-    limits (1e-12 of slack for round-off)."""
-    lo, hi = traj.bounds()
-    for i, j in enumerate(robot.joints):
-        if lo[i] < j.lower - 1e-12 or hi[i] > j.upper + 1e-12:
-            raise ConfigError(
-                f"the reference of joint '{j.name}' spans [{lo[i]:g}, {hi[i]:g}] {j.unit}, "
-                f"outside its URDF limits [{j.lower:g}, {j.upper:g}]; change trajectory "
-                f"amplitude/offset",
-                "trajectory",
-                src,
-            )
-        if not (j.lower - 1e-12 <= q0[i] <= j.upper + 1e-12):
-            raise ConfigError(
-                f"initial q of joint '{j.name}' = {q0[i]:g} {j.unit} is outside its limits "
-                f"[{j.lower:g}, {j.upper:g}]",
-                "initial.q",
-                src,
-            )
+    setup = Setup(config, robot, motors, plant, controller, traj, dist, x0, sensors, events)
+    setup.warnings = check_setup(setup)
+    return setup
