@@ -37,7 +37,7 @@ def test_a_payload_is_a_plant_event(scara_config):
 def test_reference_outside_joint_limits_is_a_config_error(scara_config):
     with pytest.raises(va.ConfigError, match="outside its URDF limits") as info:
         va.build(va.load_config(scara_config, ["trajectory.amplitude=2.0"]))
-    assert info.value.field == "trajectory"
+    assert info.value.field == "trajectory.amplitude"
 
 
 def test_initial_q_outside_joint_limits_is_a_config_error(scara_config):
