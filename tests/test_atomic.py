@@ -11,6 +11,7 @@ from voltage_asmc.results.atomic import (
     atomic_write_bytes,
     atomic_write_text,
 )
+from voltage_asmc.results.outputs import MANIFEST, OutputError
 
 
 class Boom(Exception):
@@ -101,21 +102,31 @@ def test_dir_is_complete_or_absent(tmp_path):
 def test_dir_failure_leaves_the_old_folder(tmp_path):
     target = tmp_path / "out"
     target.mkdir()
-    (target / "old.txt").write_text("old")
+    (target / "metrics.json").write_text("old")  # a previous result
     with pytest.raises(Boom), atomic_dir(target) as tmp:
         (tmp / "new.txt").write_text("new")
         raise Boom
-    assert [p.name for p in target.iterdir()] == ["old.txt"]
+    assert [p.name for p in target.iterdir()] == ["metrics.json"]
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
 def test_dir_replaces_the_old_folder_whole(tmp_path):
     target = tmp_path / "out"
     target.mkdir()
-    (target / "old.txt").write_text("old")
+    (target / "metrics.json").write_text("old")  # a previous result
     with atomic_dir(target) as tmp:
         (tmp / "new.txt").write_text("new")
-    assert [p.name for p in target.iterdir()] == ["new.txt"]
+    assert sorted(p.name for p in target.iterdir()) == [MANIFEST, "new.txt"]
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
+def test_dir_never_replaces_a_folder_that_is_not_a_result(tmp_path):
+    target = tmp_path / "out"
+    target.mkdir()
+    (target / "old.txt").write_text("old")
+    with pytest.raises(OutputError, match="not a voltage-asmc result"), atomic_dir(target):
+        pass
+    assert [p.name for p in target.iterdir()] == ["old.txt"]
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 

@@ -24,6 +24,7 @@ from voltage_asmc.controllers.gains import gains_for
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.metrics import METRICS
 from voltage_asmc.studies.compare import (
+from voltage_asmc.results.outputs import MANIFEST
     comparison_markdown,
     comparison_rows,
     parse_controllers,
@@ -93,7 +94,7 @@ def test_applied_voltage_within_40_volts(scara_compare, name):
 def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
     folder = scara_compare["folder"]
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        [*NAMES, "comparison.csv", "comparison.md", "figures"]
+        [*NAMES, MANIFEST, "comparison.csv", "comparison.md", "figures"]
     )
     overlays = sorted(p.name for p in (folder / "figures").iterdir())
     assert overlays == ["compare_disturbance.png", "compare_errors.png", "compare_voltages.png"]

@@ -11,6 +11,7 @@ import voltage_asmc as va
 from voltage_asmc.controllers import Controller, ControllerParams, register
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.figures import (
+from voltage_asmc.results.outputs import MANIFEST
     compare_figures,
     controller_states,
     decimate,
@@ -277,6 +278,7 @@ def test_simulate_command_writes_figures_and_animation(tmp_path):
 
     assert main([*args, "--out", str(tmp_path / "c"), "--no-plots", "--no-html"]) == 0
     assert sorted(p.name for p in (tmp_path / "c").iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "timeseries.csv",

@@ -7,6 +7,7 @@ import pytest
 import yaml
 
 import voltage_asmc as va
+from voltage_asmc.results.outputs import MANIFEST
 from voltage_asmc.results.result import Result, load_result
 from voltage_asmc.results.signals import SIGNALS
 
@@ -41,6 +42,7 @@ def small_result(**changes) -> Result:
 def test_save_and_load_round_trip(scara_result, tmp_path):
     folder = scara_result.save(tmp_path / "run")
     assert sorted(p.name for p in folder.iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "timeseries.csv",

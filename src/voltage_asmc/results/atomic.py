@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import os
 import secrets
-import shutil
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -66,24 +65,20 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 
 
 @contextmanager
-def atomic_dir(target: str | Path) -> Iterator[Path]:
-    """Yield a fresh temporary folder beside ``target``; on success it replaces
-    ``target`` (an existing one is swapped out, then removed); on any error it is
-    deleted and ``target`` is left as it was. Missing parent folders are created."""
-    target = Path(target).resolve()
-    target.parent.mkdir(parents=True, exist_ok=True)
-    # 0o777 through os.mkdir: the umask applies, as for any new folder
-    tmp, _ = _temporary(target, "partial", lambda p: os.mkdir(p, 0o777))
-    try:
+def atomic_dir(target: str | Path, kind: str = "run", force: bool = True) -> Iterator[Path]:
+    """Yield a fresh temporary folder beside ``target`` for a result folder; on success it
+    gets the manifest and replaces ``target``, on any error it is deleted and ``target``
+    is left as it was. Missing parent folders are created.
+
+    Only a previous result of this tool is replaced (with ``force``; without, an
+    existing result is an error), never a file or a folder with other content
+    (:func:`voltage_asmc.results.outputs.result_dir`, which raises ``OutputError``).
+
+    Args:
+        kind: What the folder holds (``run``, ``simulate``, ``compare``, ``tune``),
+            recorded in its manifest.
+    """
+    from .outputs import result_dir  # it writes through the same temporary scheme
+
+    with result_dir(target, kind, force=force) as tmp:
         yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old = None
-    if target.exists():
-        old = target.with_name(f".{target.name}.old-{os.getpid()}")
-        shutil.rmtree(old, ignore_errors=True)
-        os.rename(target, old)
-    os.rename(tmp, target)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
