@@ -23,8 +23,8 @@ from voltage_asmc.cli import main
 from voltage_asmc.controllers.gains import gains_for
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.metrics import METRICS
-from voltage_asmc.studies.compare import (
 from voltage_asmc.results.outputs import MANIFEST
+from voltage_asmc.studies.compare import (
     comparison_markdown,
     comparison_rows,
     parse_controllers,

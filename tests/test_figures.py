@@ -11,7 +11,6 @@ import voltage_asmc as va
 from voltage_asmc.controllers import Controller, ControllerParams, register
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.figures import (
-from voltage_asmc.results.outputs import MANIFEST
     compare_figures,
     controller_states,
     decimate,
@@ -21,6 +20,7 @@ from voltage_asmc.results.outputs import MANIFEST
     save_figures,
     write_figures,
 )
+from voltage_asmc.results.outputs import MANIFEST
 
 ROOT = Path(__file__).resolve().parents[1]
 # 1.5 s of the paper's SCARA with the disturbance pulse moved into the run.
