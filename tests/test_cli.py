@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from voltage_asmc.cli import main
+from voltage_asmc.results.outputs import MANIFEST
 
 
 def run(argv, capsys):
@@ -35,6 +36,7 @@ def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tm
     code, stdout, _ = run(["simulate", str(scara_config), "--out", str(out), *args], capsys)
     assert code == 0 and f"results written to {out.resolve()}" in " ".join(stdout.split())
     assert sorted(p.name for p in out.iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "timeseries.csv",

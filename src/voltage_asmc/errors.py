@@ -77,6 +77,18 @@ class RobotError(ConfigError):
     floating base, mimic joint, unknown joint name)."""
 
 
+class MissingDependency(VoltageAsmcError):
+    """An optional package a command needs is not installed (the message says how to
+    install it)."""
+
+    def __init__(self, what: str, package: str, extra: str):
+        self.package = package
+        super().__init__(
+            f"{what} needs {package}, which is not installed here; install it with "
+            f"pip install 'voltage-asmc[{extra}]' (or pip install {package.lower()})"
+        )
+
+
 class SimulationError(VoltageAsmcError):
     """The simulation diverged (NaN, inf or absurd speed).
 

@@ -9,7 +9,7 @@ import typer
 
 from ..studies.compare import DEFAULT_CONTROLLERS
 from .console import err
-from .options import FormatOption, SetOption
+from .options import ForceOption, FormatOption, SetOption
 
 
 def compare(
@@ -29,10 +29,12 @@ def compare(
     overrides: SetOption = None,
     fmt: FormatOption = "png",
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
+    force: ForceOption = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
     from ..results.figures import check_format
+    from ..results.outputs import check_output
     from ..sim import load_config
     from ..studies.compare import (
         default_out_dir,
@@ -45,7 +47,9 @@ def compare(
     check_format(fmt)
     names = parse_controllers(controllers)
     cfg = load_config(config, overrides)
-    target = out_dir if out_dir is not None else default_out_dir(cfg)
+    target = check_output(
+        out_dir if out_dir is not None else default_out_dir(cfg), "compare", force
+    )
     bars: dict[str, DelayedProgress] = {}
 
     def progress(name: str, done: int, total: int) -> None:
@@ -61,7 +65,9 @@ def compare(
         for bar in bars.values():
             bar.close()
     title = f"{', '.join(names)} on {config}"
-    folder = write_comparison(results, target, title=title, fmt=None if no_plots else fmt)
+    folder = write_comparison(
+        results, target, title=title, fmt=None if no_plots else fmt, force=force
+    )
     # stdout is exactly comparison.md (so `compare ... > table.md` is the same file)
     typer.echo((folder / "comparison.md").read_text(), nl=False)
     err.print(f"results written to {folder}", highlight=False)

@@ -3,10 +3,17 @@
 from __future__ import annotations
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 out = Console()
 err = Console(stderr=True)
+
+
+def print_warnings(warnings: list[str]) -> None:
+    """One line per warning on stderr (what runs but looks wrong)."""
+    for text in warnings:
+        err.print(f"[yellow]warning:[/yellow] {escape(text)}", highlight=False, soft_wrap=True)
 
 
 def print_wide(table: Table) -> None:

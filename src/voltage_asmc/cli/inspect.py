@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 
 from .console import out
 from .options import FpsOption, SetOption
@@ -30,19 +31,45 @@ def validate(
     config: Annotated[Path, typer.Argument(help="YAML config to check")],
     overrides: SetOption = None,
 ) -> None:
-    """Check a config and print the robot and the resolved parameters."""
+    """Check a config and print the robot and the resolved parameters (the checks of
+    simulate: a config validate accepts, simulate runs)."""
     import yaml
 
+    from ..results.folder import output_dir
     from ..sim import build, load_config, resolved_dict
     from .tables import motors_table
 
     cfg = load_config(config, overrides)
     setup = build(cfg)
+    note = _output_note(output_dir(cfg), cfg.source)
     out.print(setup.robot.describe())
     out.print(motors_table(setup.robot.names, setup.motors))
     out.print("resolved config:")
     out.print(yaml.safe_dump(resolved_dict(cfg), sort_keys=False), markup=False, highlight=False)
-    out.print(f"[green]{config}: OK[/green]")
+    for text in setup.warnings:
+        out.print(f"[yellow]warning:[/yellow] {escape(text)}", highlight=False, soft_wrap=True)
+    if note:
+        out.print(note, highlight=False, soft_wrap=True)
+    out.print(f"[green]{escape(str(config))}: OK[/green]")
+
+
+def _output_note(target: Path, source: Path | None) -> str | None:
+    """None if simulate can write output.dir; a note if it holds a previous result
+    (simulate then needs --force). A folder simulate would refuse is a ConfigError."""
+    from ..errors import ConfigError
+    from ..results.outputs import OutputError, check_output
+
+    try:
+        check_output(target, "simulate", force=True)
+    except OutputError as exc:
+        raise ConfigError(f"{exc} (or give simulate --out DIR)", "output.dir", source) from None
+    try:
+        check_output(target, "simulate", force=False)
+    except OutputError:
+        return (
+            f"note: output.dir {target} holds a previous result; simulate replaces it with --force"
+        )
+    return None
 
 
 def robots() -> None:

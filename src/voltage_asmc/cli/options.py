@@ -17,6 +17,15 @@ SetOption = Annotated[
 
 FormatOption = Annotated[str, typer.Option("--format", help="Figure file format: png, svg or pdf.")]
 
+ForceOption = Annotated[
+    bool,
+    typer.Option(
+        "--force",
+        help="Replace a previous result of voltage-asmc in the output folder "
+        "(never a file or a folder with other content).",
+    ),
+]
+
 FpsOption = Annotated[
     float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
 ]

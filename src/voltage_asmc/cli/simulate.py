@@ -7,8 +7,8 @@ from typing import Annotated
 
 import typer
 
-from .console import err, out, print_wide
-from .options import FormatOption, FpsOption, SetOption
+from .console import err, out, print_warnings, print_wide
+from .options import ForceOption, FormatOption, FpsOption, SetOption
 
 
 def simulate(
@@ -25,11 +25,13 @@ def simulate(
         bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
     ] = False,
     fps: FpsOption = 30.0,
+    force: ForceOption = False,
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
     metrics.json, figures/ and animation.html."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
+    from ..results.outputs import check_output
     from ..sim import build, load_config
     from ..sim import simulate as run
     from .progress import DelayedProgress
@@ -38,7 +40,8 @@ def simulate(
     check_format(fmt)
     cfg = load_config(config, overrides)
     setup = build(cfg)
-    target = out_dir if out_dir is not None else output_dir(cfg)
+    target = check_output(out_dir if out_dir is not None else output_dir(cfg), "simulate", force)
+    print_warnings(setup.warnings)
     with DelayedProgress(f"simulating {cfg.simulation.duration:g} s", err) as bar:
         result = run(setup, progress=bar)
     folder = write_run_folder(
@@ -47,6 +50,7 @@ def simulate(
         setup.robot,
         fmt=None if no_plots else fmt,
         fps=None if no_html else fps,
+        force=force,
     )
     m = result.metrics
     print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))

@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
+from .options import SetOption
 
 
 def sweep(
@@ -48,13 +49,14 @@ def sweep(
             "chattering.",
         ),
     ] = "rms_error_steady",
+    overrides: SetOption = None,
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
     from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
     from .progress import DelayedProgress
     from .tables import sweep_table
 
-    sw = load_sweep(sweep_file)
+    sw = load_sweep(sweep_file, overrides)
     where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
     bar = DelayedProgress(f"{len(sw.runs)} runs on {where}", err)
     try:

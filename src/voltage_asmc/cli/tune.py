@@ -8,6 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
+from .options import ForceOption
 
 
 def tune(
@@ -37,6 +38,7 @@ def tune(
         str | None,
         typer.Option("--scheduler", help="Run the trials on a Dask cluster (tcp://host:8786)."),
     ] = None,
+    force: ForceOption = False,
 ) -> None:
     """Tune the gains of the tune: section with Optuna; write DIR/trials.csv and
     DIR/best.yaml (the config with the best gains) and print the best cost."""
@@ -56,6 +58,7 @@ def tune(
                 out_dir=out_dir,
                 scheduler=scheduler,
                 progress=bar,
+                force=force,
             )
     except KeyboardInterrupt:
         raise TuneInterrupted(storage) from None

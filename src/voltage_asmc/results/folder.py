@@ -57,9 +57,12 @@ def write_run_folder(
     *,
     fmt: str | None = "png",
     fps: float | None = 30.0,
+    force: bool = True,
 ) -> Path:
     """:func:`write_run` all or nothing: everything is written inside one temporary
-    folder that replaces ``folder`` at the end. Returns the resolved folder."""
-    with atomic_dir(folder) as tmp:
+    folder that replaces ``folder`` at the end, if that is a previous result and
+    ``force`` (:func:`~voltage_asmc.results.atomic.atomic_dir`). Returns the resolved
+    folder."""
+    with atomic_dir(folder, "simulate", force) as tmp:
         write_run(result, tmp, robot, fmt=fmt, fps=fps)
     return Path(folder).resolve()

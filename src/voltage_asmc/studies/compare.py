@@ -149,18 +149,20 @@ def write_comparison(
     folder: str | Path,
     title: str | None = None,
     fmt: str | None = "png",
+    force: bool = True,
 ) -> Path:
     """Write every result folder, comparison.csv and comparison.md into ``folder``;
     with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's figures in
     ``<name>/figures/`` and the overlays of all runs in ``figures/``.
 
     All or nothing: everything is written into a temporary folder that then
-    replaces ``folder``. Returns the resolved folder.
+    replaces ``folder``, which may be a previous result only (with ``force``;
+    :func:`voltage_asmc.results.atomic.atomic_dir`). Returns the resolved folder.
     """
     from ..results.figures import compare_figures
 
     markdown = comparison_markdown(results, title)
-    with atomic_dir(folder) as tmp:
+    with atomic_dir(folder, "compare", force) as tmp:
         for name, result in results.items():
             (tmp / name).mkdir()
             write_run(result, tmp / name, fmt=fmt, fps=None)  # as simulate, without the animation

@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from ..config import Config, apply_overrides
 from ..controllers.gains import controller_type, switch_controller
-from ..errors import ConfigError, SimulationError, VoltageAsmcError
+from ..errors import ConfigError, MissingDependency, SimulationError, VoltageAsmcError
 from ..results.metrics import METRICS
 from ..sim import build, config_from_dict, simulate
 
@@ -268,9 +268,7 @@ def connect(address: str):
     try:
         from dask.distributed import Client
     except ImportError:
-        raise ConfigError(
-            "--scheduler needs Dask: pip install 'voltage-asmc[dask]'", "--scheduler"
-        ) from None
+        raise MissingDependency("--scheduler", "Dask", "dask") from None
     try:
         return Client(address, timeout="10s")
     except (OSError, TimeoutError, ValueError) as exc:

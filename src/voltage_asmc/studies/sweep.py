@@ -50,6 +50,7 @@ from ..errors import ConfigError, VoltageAsmcError
 from ..model.robot import Robot
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
+from ..results.outputs import OutputError, check_output, read_manifest, write_manifest
 from ..sim import config_from_dict
 from .engine import Task, cached_robot, cluster, run_data, run_tasks
 from .sweep_spec import Distribution, Run, Sweep, draw_samples, load_sweep
@@ -131,6 +132,7 @@ def run_sweep(
     check_metric(metric)
     sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
+    _check_out(out)  # before anything runs
     # the base config must be valid by itself: it fixes the joints (the CSV columns)
     robot = cached_robot(config_from_dict(sw.base_data, sw.base))
     with cluster(scheduler) as client:  # reach the cluster before anything is written
@@ -193,6 +195,19 @@ def _run(
     return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)
 
 
+def _check_out(out: Path) -> None:
+    """DIR may be new, empty or a previous sweep (``--resume`` decides, :func:`_claim`);
+    never a file, a folder of other files or another kind of result."""
+    check_output(out, "sweep", force=True)
+    if out.is_dir() and any(out.iterdir()):
+        found = read_manifest(out)
+        kind = (found or {}).get("kind", "voltage-asmc")
+        if kind != "sweep" and not (out / "sweep.yaml").is_file():
+            raise OutputError(
+                f"{out} holds a previous {kind} result, not a sweep; choose another --out"
+            )
+
+
 def _claim(out: Path, sw: Sweep, resume: bool) -> None:
     """Write DIR/sweep.yaml, or check that DIR holds this very sweep."""
     marker = out / "sweep.yaml"
@@ -213,3 +228,4 @@ def _claim(out: Path, sw: Sweep, resume: bool) -> None:
             )
         return
     atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
+    write_manifest(out, "sweep")

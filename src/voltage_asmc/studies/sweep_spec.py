@@ -12,28 +12,36 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, model_validator
 
 from ..config import (
     Config,
+    apply_overrides,
     format_validation_error,
     read_yaml,
     resolve_base,
     resolve_bases,
     unknown_key_message,
 )
+from ..config.fields import Integer, NonNegative, Real
 from ..errors import ConfigError
 from ..signals import SECTIONS
 from ..sim import config_from_dict, resolved_dict
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+#: the most runs a sweep may have, and values one random key may draw per run
+MAX_RUNS = 1_000_000
+MAX_SIZE = 10_000
 
 
 class Distribution(_Strict):
@@ -42,11 +50,11 @@ class Distribution(_Strict):
     ``relative: true`` makes the draw a factor on the base config's value (a scalar
     or per-joint list), e.g. ``{uniform: [0.9, 1.1], relative: true}`` for +-10 %."""
 
-    uniform: tuple[float, float] | None = None
-    normal: tuple[float, Annotated[float, Field(ge=0)]] | None = None
+    uniform: tuple[Real, Real] | None = None
+    normal: tuple[Real, NonNegative] | None = None
     choice: Annotated[list[Any], Field(min_length=1)] | None = None
-    size: Annotated[int, Field(ge=1)] | None = None
-    relative: bool = False
+    size: Annotated[Integer, Field(ge=1, le=MAX_SIZE)] | None = None
+    relative: Annotated[bool, Strict()] = False
 
     @model_validator(mode="after")
     def _one_kind(self) -> Distribution:
@@ -77,8 +85,8 @@ class RandomSpec(BaseModel):
     each (the extra keys, validated by :meth:`distributions`)."""
 
     model_config = ConfigDict(extra="allow")
-    samples: Annotated[int, Field(ge=1)]
-    seed: Annotated[int, Field(ge=0)]
+    samples: Annotated[Integer, Field(ge=1, le=MAX_RUNS)]
+    seed: Annotated[Integer, Field(ge=0)]
 
     def distributions(self, file: Path | None = None) -> dict[str, Distribution]:
         """Dotted key -> validated distribution (raises ConfigError naming the key)."""
@@ -159,6 +167,8 @@ class Sweep:
     runs: list[Run]
     distributions: dict[str, Distribution] = field(default_factory=dict)
     base_chain: list[Path] = field(default_factory=list)  # the configs the base extends
+    #: ``--set`` overrides applied to the base config of every run
+    overrides: list[str] = field(default_factory=list)
 
     @property
     def grid_keys(self) -> list[str]:
@@ -172,7 +182,7 @@ class Sweep:
 
     def identity(self) -> dict[str, Any]:
         """What makes two sweeps the same (stored as DIR/sweep.yaml, checked on resume)."""
-        return {
+        ident = {
             "base": str(self.base),
             "base_sha256": hashlib.sha256(
                 b"".join(p.read_bytes() for p in [self.base, *self.base_chain])
@@ -180,6 +190,9 @@ class Sweep:
             "spec": self.spec.model_dump(mode="json", exclude_none=True),
             "runs": len(self.runs),
         }
+        if self.overrides:  # a sweep without --set keeps the identity it always had
+            ident["overrides"] = list(self.overrides)
+        return ident
 
 
 def draw_samples(
@@ -229,8 +242,12 @@ def _times(nominal: Any, factor: Any, key: str, file: Path) -> Any:
     return (a * b).tolist()
 
 
-def load_sweep(path: str | Path) -> Sweep:
+def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
     """Read and check a sweep file and expand it into runs.
+
+    Args:
+        overrides: ``--set`` style ``key.path=value`` applied to the base config of
+            every run (before the swept values and the ``relative`` draws).
 
     Raises:
         ConfigError: malformed YAML, unknown key, bad distribution, missing base
@@ -255,7 +272,15 @@ def load_sweep(path: str | Path) -> Sweep:
             raise ConfigError("a key is either in 'grid:' or in 'random:', not both", key, file)
     base = resolve_base(spec.base, file)
     base_data, chain = resolve_bases(read_yaml(base), base)
+    base_data = apply_overrides(base_data, list(overrides or []), base)
     keys = list(spec.grid) + sorted(dists)
+    count = math.prod(len(v) for v in spec.grid.values()) * (random.samples if random else 1)
+    if count > MAX_RUNS:
+        raise ConfigError(
+            f"the sweep has {count:.3g} runs (grid points x samples), more than {MAX_RUNS}",
+            "random.samples" if random is not None else "grid",
+            file,
+        )
     points = [
         dict(zip(spec.grid, combo, strict=True)) for combo in itertools.product(*spec.grid.values())
     ]
@@ -270,4 +295,4 @@ def load_sweep(path: str | Path) -> Sweep:
         Run(i, {**point, **sample})
         for i, (point, sample) in enumerate(itertools.product(points, samples))
     ]
-    return Sweep(file, spec, base, base_data, keys, runs, dists, chain)
+    return Sweep(file, spec, base, base_data, keys, runs, dists, chain, list(overrides or []))

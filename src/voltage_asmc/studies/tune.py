@@ -68,6 +68,7 @@ from ..config import Config, TuneRange, per_joint, read_config_data
 from ..controllers.gains import controller_params
 from ..errors import ConfigError, VoltageAsmcError
 from ..results.folder import output_dir
+from ..results.outputs import check_output
 from ..sim import config_from_dict
 from . import tune_study
 from .engine import RunRecord, Task, cached_robot, cluster, one_line, run_one, run_tasks
@@ -175,6 +176,7 @@ def run_tuning(
     out_dir: str | Path | None = None,
     scheduler: str | None = None,
     progress: Callable[[int, int], None] | None = None,
+    force: bool = False,
 ) -> TuneOutcome:
     """Tune the gains of ``config``'s ``tune:`` section; write DIR/trials.csv, best.yaml.
 
@@ -186,10 +188,13 @@ def run_tuning(
         out_dir: output folder (default ``<output.dir>-tune``).
         scheduler: Dask scheduler address instead of local processes.
         progress: ``progress(finished trials, trials)``.
+        force: replace a previous result of this tool in the output folder (never
+            anything else: :func:`voltage_asmc.results.outputs.check_output`).
 
     Raises:
         ConfigError: no or a bad ``tune:`` section, a bad storage, or reference
             gains that cannot be normalised (they fail, or give a zero term).
+        OutputError: an output folder that cannot take the result (checked first).
     """
     tune_study.require_optuna()
     file, data, cfg = _load(config)
@@ -200,13 +205,14 @@ def run_tuning(
     tuning = _Tuning.of(file, data, cfg)
     reference = given_reference(cfg.tune, len(tuning.joints), file)
     out = Path(out_dir) if out_dir is not None else output_dir(cfg, "-tune")
+    check_output(out, "tune", force)  # before any trial runs
     own = _own_gains(cfg, tuning.ranges)
     with cluster(scheduler) as client:
         study = tune_study.open_study(file, cfg, storage, seed)
         stored = tune_study.resume(study, own)
         reference = stored if reference is None else reference
         reference = _trial_batches(study, tuning, reference, trials, jobs, client, progress)
-    return write_tuning(out, study, file, data, cfg, tuning.ranges, reference)
+    return write_tuning(out, study, file, data, cfg, tuning.ranges, reference, force)
 
 
 def _trial_batches(

@@ -104,6 +104,7 @@ def write_tuning(
     cfg: Config,
     ranges: dict[str, TuneRange],
     reference: dict[str, np.ndarray],
+    force: bool = True,
 ) -> TuneOutcome:
     """Write trials.csv and best.yaml of the study into ``out`` (atomically)."""
     from optuna.trial import TrialState
@@ -117,7 +118,7 @@ def write_tuning(
     best = cost_of(best_t)
     base = cost_of(base_t) if base_t is not None else None
     text = best_yaml(file, data, cfg, best_t, best, base, ref, len(complete))
-    with atomic_dir(out) as tmp:
+    with atomic_dir(out, "tune", force) as tmp:
         (tmp / "trials.csv").write_text(table)
         (tmp / "best.yaml").write_text(text)
     return TuneOutcome(

@@ -19,17 +19,17 @@ from typing import Any
 import numpy as np
 
 from ..config import Config, TuneRange
-from ..errors import ConfigError
+from ..errors import ConfigError, MissingDependency
 from ..sim import resolved_dict
 from .tune_cost import TERMS, TrialCost
 
 
 def require_optuna() -> None:
-    """Raise ConfigError (field ``tune``) if Optuna is not installed."""
+    """Raise :class:`~voltage_asmc.errors.MissingDependency` if Optuna is not installed."""
     try:
         import optuna  # noqa: F401
     except ImportError:
-        raise ConfigError("tune needs Optuna: pip install 'voltage-asmc[tune]'", "tune") from None
+        raise MissingDependency("voltage-asmc tune", "Optuna", "tune") from None
 
 
 def distributions(ranges: dict[str, TuneRange]) -> dict:
