@@ -78,8 +78,8 @@ def test_gains_for_precedence(controller, controllers, name, lam):
 @pytest.mark.parametrize(
     "controller, controllers, field, words",
     [
-        ({"type": "smc", "gama": 1}, None, "controller.gama", ["did you mean 'gamma'",
-                                                                 "controller={type: smc}"]),
+        ({"type": "smc", "gama": 1}, None, "controller.gama", ["did you mean 'gamma'"]),
+        ({"type": "smc", "eta": 1}, None, "controller.eta", ["controller={type: smc}"]),
         ({"type": "smc"}, {"smc": {"gamma": -1}}, "controllers.smc.gamma", ["greater than"]),
         (None, {"smc": {"type": "dsmc"}}, "controllers.smc.type", ["named by its controller"]),
         (None, {"pidd": {}}, "controllers.pidd", ["unknown controller 'pidd'"]),
@@ -91,6 +91,13 @@ def test_bad_gains_name_the_field_and_file(controller, controllers, field, words
         check_gains(cfg_of(controller, controllers))
     assert (info.value.field, info.value.file) == (field, FILE)
     assert all(w in str(info.value) for w in words), str(info.value)
+
+
+def test_a_typo_gets_only_its_did_you_mean():
+    """The hint about another controller's gains is for keys of another controller."""
+    with pytest.raises(va.ConfigError) as info:
+        check_gains(cfg_of({"type": "smc", "gama": 1}, None))
+    assert "controller={type: smc}" not in str(info.value)
 
 
 @pytest.mark.parametrize(

@@ -9,14 +9,17 @@ with code 3; nothing is written in either case.
 
 from __future__ import annotations
 
+import inspect
 import sys
+import warnings
 from importlib.metadata import PackageNotFoundError, version
 from typing import Annotated
 
 import typer
 from rich.markup import escape
+from typer.core import TyperCommand, TyperGroup
 
-from ..errors import VoltageAsmcError
+from ..errors import ConfigError, VoltageAsmcError
 from .compare import compare
 from .console import err, out
 from .inspect import animate, robots, validate
@@ -24,7 +27,35 @@ from .simulate import simulate
 from .sweep import sweep
 from .tune import tune
 
+
+class _HelpFlag:
+    """--help shows no value type (it takes no value)."""
+
+    def get_help_option(self, ctx):
+        option = super().get_help_option(ctx)
+        if option is not None:
+            option.metavar = ""
+        return option
+
+
+class _Command(_HelpFlag, TyperCommand):
+    def collect_usage_pieces(self, ctx) -> list[str]:
+        # 'simulate [OPTIONS] CONFIG', not '{CONFIG}'
+        return [p[1:-1] if p.startswith("{") and p.endswith("}") else p for p in
+                super().collect_usage_pieces(ctx)]  # fmt: skip
+
+
+class _Group(_HelpFlag, TyperGroup):
+    pass
+
+
+def _help(command) -> str:
+    """A command's docstring with each paragraph on one line (the terminal wraps it)."""
+    return "\n\n".join(" ".join(p.split()) for p in inspect.cleandoc(command.__doc__).split("\n\n"))
+
+
 app = typer.Typer(
+    cls=_Group,
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -32,7 +63,7 @@ app = typer.Typer(
 )
 # in this order in --help
 for command in (simulate, compare, animate, validate, sweep, tune, robots):
-    app.command()(command)
+    app.command(cls=_Command, help=_help(command))(command)
 
 
 def package_version() -> str:
@@ -53,16 +84,41 @@ def _version(value: bool) -> None:
 @app.callback()
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version.")
+        bool,
+        typer.Option(
+            "--version", callback=_version, is_eager=True, metavar="", help="Show the version."
+        ),
     ] = False,
 ) -> None:
     pass
 
 
+def _set_without_equals(argv: list[str]) -> ConfigError | None:
+    """``--set key value`` (a space for the '='): the error that says how to write it."""
+    for i, arg in enumerate(argv[:-1]):
+        key = argv[i + 1]
+        if arg == "--set" and "=" not in key and not key.startswith("-"):
+            value = (
+                argv[i + 2] if i + 2 < len(argv) and not argv[i + 2].startswith("-") else "VALUE"
+            )
+            return ConfigError(
+                f"--set takes key=value as one argument: write --set {key}={value}", "--set"
+            )
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app, turning known errors into one paragraph and an exit code."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    # a run with extreme values may overflow; the divergence guard reports that, once
+    warnings.filterwarnings(
+        "ignore", r"(overflow|invalid value|divide by zero) encountered", RuntimeWarning
+    )
     try:
-        code = app(args=argv, standalone_mode=False)
+        hint = _set_without_equals(args)
+        if hint is not None:
+            raise hint
+        code = app(args=args, standalone_mode=False)
     except VoltageAsmcError as exc:
         err.print(
             f"[bold red]error:[/bold red] {escape(str(exc))}", highlight=False, soft_wrap=True

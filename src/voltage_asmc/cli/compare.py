@@ -13,22 +13,27 @@ from .options import ForceOption, FormatOption, SetOption
 
 
 def compare(
-    config: Annotated[Path, typer.Argument(help="YAML config, e.g. configs/scara.yaml")],
+    config: Annotated[
+        Path, typer.Argument(metavar="CONFIG", help="YAML config, e.g. configs/scara.yaml")
+    ],
     controllers: Annotated[
         str,
         typer.Option(
             "--controllers",
+            metavar="NAMES",
             help="Comma-separated controller types; gains from the config's controllers: "
             "section, else the paper's values.",
         ),
     ] = ",".join(DEFAULT_CONTROLLERS),
     out_dir: Annotated[
         Path | None,
-        typer.Option("--out", help="Output folder (default: <output.dir>-compare)"),
+        typer.Option("--out", metavar="DIR", help="Output folder (default: <output.dir>-compare)"),
     ] = None,
     overrides: SetOption = None,
     fmt: FormatOption = "png",
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
+    no_plots: Annotated[
+        bool, typer.Option("--no-plots", metavar="", help="Do not write figures.")
+    ] = False,
     force: ForceOption = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,

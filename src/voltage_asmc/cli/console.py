@@ -16,11 +16,45 @@ def print_warnings(warnings: list[str]) -> None:
         err.print(f"[yellow]warning:[/yellow] {escape(text)}", highlight=False, soft_wrap=True)
 
 
-def print_wide(table: Table) -> None:
-    """Print a table without squeezing it into an 80-column non-terminal console:
-    a pipe or file gets the whole table, a terminal gets its own width."""
+def split_columns(table: Table, keep: int, width: int) -> list[Table]:
+    """``table`` as several tables of at most ``width`` columns of text, each with the
+    first ``keep`` (label) columns and as many of the others as fit (at least one)."""
+    measure = Console(width=10_000)
+    if measure.measure(table).maximum <= width:
+        return [table]
+
+    def part(columns: list[int], title: str | None) -> Table:
+        sub = Table(title=title, show_lines=table.show_lines)
+        for i in [*range(keep), *columns]:
+            col = table.columns[i]
+            # 'shoulder_pan_joint [rad]': the unit goes under the name
+            header = str(col.header)
+            if i >= keep:  # escaped or not
+                header = header.replace(" \\[", "\n\\[").replace(" [", "\n[")
+            sub.add_column(header, justify=col.justify, no_wrap=col.no_wrap)
+        for r in range(table.row_count):
+            sub.add_row(*(table.columns[i]._cells[r] for i in [*range(keep), *columns]))
+        return sub
+
+    parts, current = [], []
+    for i in range(keep, len(table.columns)):
+        trial = part([*current, i], table.title)
+        if current and measure.measure(trial).maximum > width:
+            parts.append(current)
+            current = [i]
+        else:
+            current.append(i)
+    parts.append(current)
+    return [part(cols, table.title if n == 0 else None) for n, cols in enumerate(parts)]
+
+
+def print_wide(table: Table, keep: int = 1) -> None:
+    """Print a table without squeezing it: a pipe or file gets the whole table; a
+    terminal narrower than the table gets it in parts, each with the first ``keep``
+    (label) columns and as many value columns as fit."""
     if out.is_terminal:
-        out.print(table)
+        for part in split_columns(table, keep, out.width):
+            out.print(part)
         return
     width = out.measure(table, options=out.options.update_width(10_000)).maximum
     Console(width=max(out.width, width)).print(table)

@@ -14,9 +14,14 @@ from .options import FpsOption, SetOption
 
 
 def animate(
-    result_dir: Annotated[Path, typer.Argument(help="A result folder written by simulate")],
+    result_dir: Annotated[
+        Path, typer.Argument(metavar="RESULT_DIR", help="A result folder written by simulate")
+    ],
     out_file: Annotated[
-        Path | None, typer.Option("--out", help="HTML file (default: RESULT_DIR/animation.html)")
+        Path | None,
+        typer.Option(
+            "--out", metavar="FILE", help="HTML file (default: RESULT_DIR/animation.html)"
+        ),
     ] = None,
     fps: FpsOption = 30.0,
 ) -> None:
@@ -28,7 +33,7 @@ def animate(
 
 
 def validate(
-    config: Annotated[Path, typer.Argument(help="YAML config to check")],
+    config: Annotated[Path, typer.Argument(metavar="CONFIG", help="YAML config to check")],
     overrides: SetOption = None,
 ) -> None:
     """Check a config and print the robot and the resolved parameters (the checks of

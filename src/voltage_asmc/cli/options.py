@@ -10,22 +10,29 @@ SetOption = Annotated[
     list[str] | None,
     typer.Option(
         "--set",
+        metavar="KEY=VALUE",
         help="Override a config value: key.path=value (YAML value), e.g. controller.lambda=5. "
         "Repeatable.",
     ),
 ]
 
-FormatOption = Annotated[str, typer.Option("--format", help="Figure file format: png, svg or pdf.")]
+FormatOption = Annotated[
+    str, typer.Option("--format", metavar="png|svg|pdf", help="Figure file format.")
+]
 
 ForceOption = Annotated[
     bool,
     typer.Option(
         "--force",
+        metavar="",
         help="Replace a previous result of voltage-asmc in the output folder "
         "(never a file or a folder with other content).",
     ),
 ]
 
 FpsOption = Annotated[
-    float, typer.Option("--fps", help="Frames per second of the animation.", min=0.1, max=240)
+    float,
+    typer.Option(
+        "--fps", metavar="N", help="Frames per second of the animation.", min=0.1, max=240
+    ),
 ]

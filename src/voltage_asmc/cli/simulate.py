@@ -12,17 +12,22 @@ from .options import ForceOption, FormatOption, FpsOption, SetOption
 
 
 def simulate(
-    config: Annotated[Path, typer.Argument(help="YAML config, e.g. configs/scara.yaml")],
+    config: Annotated[
+        Path, typer.Argument(metavar="CONFIG", help="YAML config, e.g. configs/scara.yaml")
+    ],
     out_dir: Annotated[
-        Path | None, typer.Option("--out", help="Result folder (default: output.dir of the config)")
+        Path | None,
+        typer.Option(
+            "--out", metavar="DIR", help="Result folder (default: output.dir of the config)"
+        ),
     ] = None,
     overrides: SetOption = None,
     fmt: FormatOption = "png",
     no_plots: Annotated[
-        bool, typer.Option("--no-plots", help="Do not write DIR/figures/.")
+        bool, typer.Option("--no-plots", metavar="", help="Do not write DIR/figures/.")
     ] = False,
     no_html: Annotated[
-        bool, typer.Option("--no-html", help="Do not write DIR/animation.html.")
+        bool, typer.Option("--no-html", metavar="", help="Do not write DIR/animation.html.")
     ] = False,
     fps: FpsOption = 30.0,
     force: ForceOption = False,
@@ -53,5 +58,6 @@ def simulate(
         force=force,
     )
     m = result.metrics
-    print_wide(metrics_table(m, title=f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"))
+    title = f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"
+    print_wide(metrics_table(m, title=title), keep=2)
     out.print(f"results written to {folder}")

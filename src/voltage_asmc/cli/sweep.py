@@ -13,37 +13,48 @@ from .options import SetOption
 
 def sweep(
     sweep_file: Annotated[
-        Path, typer.Argument(help="Sweep YAML, e.g. configs/sweep-disturbance.yaml")
+        Path,
+        typer.Argument(metavar="SWEEP", help="Sweep YAML, e.g. configs/sweep-disturbance.yaml"),
     ],
     jobs: Annotated[
         int | None,
         typer.Option(
             "--jobs",
             min=1,
+            metavar="N",
             help="Local worker processes (default: all cores; ignored with --scheduler).",
         ),
     ] = None,
     scheduler: Annotated[
         str | None,
-        typer.Option("--scheduler", help="Run on a Dask distributed cluster (tcp://host:8786)."),
+        typer.Option(
+            "--scheduler",
+            metavar="ADDRESS",
+            help="Run on a Dask distributed cluster (tcp://host:8786).",
+        ),
     ] = None,
     resume: Annotated[
-        bool, typer.Option("--resume", help="Skip the runs already in DIR/sweep.csv.")
+        bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
     ] = False,
     out_dir: Annotated[
         Path | None,
         typer.Option(
             "--out",
+            metavar="DIR",
             help="Output folder (default: out: of the sweep file, else results/<sweep name>)",
         ),
     ] = None,
     keep_timeseries: Annotated[
-        bool, typer.Option("--keep-timeseries", help="Also save every run to DIR/runs/<id>/.")
+        bool,
+        typer.Option(
+            "--keep-timeseries", metavar="", help="Also save every run to DIR/runs/<id>/."
+        ),
     ] = False,
     metric: Annotated[
         str,
         typer.Option(
             "--metric",
+            metavar="METRIC",
             help="Metric of the summary, a metrics.json key: rms_error, rms_error_steady, "
             "max_abs_error_steady, iae, rms_voltage, max_abs_voltage, saturation_fraction, "
             "chattering.",
@@ -73,7 +84,7 @@ def sweep(
             )
     except KeyboardInterrupt:
         raise SweepInterrupted() from None
-    print_wide(sweep_table(done))
+    print_wide(sweep_table(done), keep=len(done.summary[0].values) + 3 if done.summary else 1)
     out.print(
         f"{done.total} runs ({done.skipped} already recorded): {done.ok} ok, {done.failed} "
         f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",

@@ -34,9 +34,10 @@ def metrics_table(metrics: dict, title: str | None = None) -> Table:
     units = metrics.get("joint_units") or ["rad"] * len(metrics["joint_names"])
     for name, unit in zip(metrics["joint_names"], units, strict=True):
         table.add_column(escape(f"{name} [{unit}]"), justify="right", no_wrap=True)
+    kinds = list(dict.fromkeys(units))  # the joints' own units, e.g. rad, m
     for key, (unit, _) in METRICS.items():
         if key in metrics:
-            shown_unit = unit.replace("{q}", "q-unit")
+            shown_unit = ", ".join(dict.fromkeys(unit.replace("{q}", u) for u in kinds))
             table.add_row(key, shown_unit, *(f"{v:.4g}" for v in metrics[key]))
     return table
 

@@ -12,31 +12,47 @@ from .options import ForceOption
 
 
 def tune(
-    config: Annotated[Path, typer.Argument(help="YAML config with a tune: section")],
+    config: Annotated[
+        Path, typer.Argument(metavar="CONFIG", help="YAML config with a tune: section")
+    ],
     trials: Annotated[
         int | None,
         typer.Option(
-            "--trials", min=1, help="Finished trials, the baseline included (default: tune.trials)."
+            "--trials",
+            min=1,
+            metavar="N",
+            help="Finished trials, the baseline included (default: tune.trials).",
         ),
     ] = None,
     jobs: Annotated[
-        int, typer.Option("--jobs", min=1, help="Trials run at a time (local processes).")
+        int,
+        typer.Option("--jobs", min=1, metavar="N", help="Trials run at a time (local processes)."),
     ] = 1,
     storage: Annotated[
         str | None,
         typer.Option(
-            "--storage", help="Optuna RDB URL to keep / resume the study, e.g. sqlite:///tune.db."
+            "--storage",
+            metavar="URL",
+            help="Optuna RDB URL to keep / resume the study, e.g. sqlite:///tune.db.",
         ),
     ] = None,
     seed: Annotated[
-        int | None, typer.Option("--seed", min=0, help="TPE sampler seed (default: tune.seed).")
+        int | None,
+        typer.Option(
+            "--seed", min=0, metavar="SEED", help="TPE sampler seed (default: tune.seed)."
+        ),
     ] = None,
     out_dir: Annotated[
-        Path | None, typer.Option("--out", help="Output folder (default: <output.dir>-tune)")
+        Path | None,
+        typer.Option("--out", metavar="DIR", help="Output folder (default: <output.dir>-tune)"),
     ] = None,
     scheduler: Annotated[
         str | None,
-        typer.Option("--scheduler", help="Run the trials on a Dask cluster (tcp://host:8786)."),
+        typer.Option(
+            "--scheduler",
+            metavar="ADDRESS",
+            help="Run the trials on a Dask cluster (tcp://host:8786).",
+        ),
     ] = None,
     force: ForceOption = False,
 ) -> None:

@@ -79,8 +79,9 @@ def controller_params(cfg: Config) -> ControllerParams:
     try:
         return params_for(cfg.controller, field="controller", file=cfg.source)
     except ConfigError as exc:
-        if "unknown key" not in exc.reason:
-            raise
+        key = (exc.field or "").rpartition(".")[2]
+        if "unknown key" not in exc.reason or not _gain_of_another(key, cfg.controller.type):
+            raise  # a typo gets its did-you-mean only
         name = cfg.controller.type
         hint = (
             f". The controller: block holds gains of another controller? Replace the whole "
@@ -88,6 +89,17 @@ def controller_params(cfg: Config) -> ControllerParams:
             f"come from controllers.{name} or its defaults)."
         )
         raise ConfigError(exc.reason + hint, exc.field, exc.file) from None
+
+
+def _gain_of_another(key: str, name: str) -> bool:
+    """True if ``key`` is a gain of a registered controller other than ``name``."""
+    from . import REGISTRY
+
+    return any(
+        key in {f.alias or k for k, f in cls.Params.model_fields.items()}
+        for other, cls in REGISTRY.items()
+        if other != name
+    )
 
 
 def gains_for(cfg: Config, name: str) -> ControllerParams:
