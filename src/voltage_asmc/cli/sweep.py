@@ -36,6 +36,12 @@ def sweep(
     resume: Annotated[
         bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
     ] = False,
+    retry_failed: Annotated[
+        bool,
+        typer.Option(
+            "--retry-failed", metavar="", help="With --resume: run the failed runs again."
+        ),
+    ] = False,
     out_dir: Annotated[
         Path | None,
         typer.Option(
@@ -81,6 +87,7 @@ def sweep(
                 keep_timeseries=keep_timeseries,
                 metric=metric,
                 progress=bar,
+                retry_failed=retry_failed,
             )
     except KeyboardInterrupt:
         raise SweepInterrupted() from None

@@ -11,7 +11,8 @@ for a failing run: the failure becomes a :class:`RunRecord` with status
 ``failed`` and its reason, and the study goes on. :func:`run_tasks` runs a list:
 
 * ``jobs=1``: here, in task order (the only path with per-sample progress);
-* ``jobs>1``: joblib (loky) worker processes, records as the runs finish;
+* ``jobs>1``: joblib's (loky) worker processes, records as the runs finish; a worker
+  that dies (killed, out of memory) costs only its run (:mod:`.pool`);
 * a Dask ``client`` (:func:`cluster`): the tasks on a distributed cluster.
 
 A worker builds the robot itself and keeps it per process and URDF version
@@ -23,7 +24,6 @@ from __future__ import annotations
 
 import copy
 import copyreg
-import os
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -206,32 +206,6 @@ def run_one(task: Task, progress: Callable[[int, int], None] | None = None) -> R
 
 # ----------------------------------------------------------------- local processes
 
-_WATCHDOG: threading.Thread | None = None
-
-
-def _exit_with_parent(parent_pid: int) -> None:
-    """In a pool worker: exit as soon as the study that started it is gone.
-
-    joblib's (loky) workers of a killed parent neither die nor stop working
-    through their queue; a daemon thread that watches the parent pid ends them.
-    """
-    global _WATCHDOG
-    if _WATCHDOG is not None or os.getpid() == parent_pid:
-        return
-
-    def watch() -> None:
-        while os.getppid() == parent_pid:
-            time.sleep(0.2)
-        os._exit(1)
-
-    _WATCHDOG = threading.Thread(target=watch, name="voltage-asmc-parent-watch", daemon=True)
-    _WATCHDOG.start()
-
-
-def _pool_run(task: Task, parent_pid: int) -> RunRecord:
-    _exit_with_parent(parent_pid)
-    return run_one(task)
-
 
 def _cores() -> int:
     """Usable cores (joblib counts CPU quotas and affinity, unlike os.cpu_count)."""
@@ -250,14 +224,6 @@ def _serial(tasks: list[Task], progress: RunProgress | None) -> Iterator[RunReco
             progress(_id, done, total)
 
         yield run_one(task, report)
-
-
-def _processes(tasks: list[Task], jobs: int) -> Iterator[RunRecord]:
-    from joblib import Parallel, delayed
-
-    # one task per dispatch so that each record arrives as soon as its run ends
-    parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
-    yield from parallel(delayed(_pool_run)(task, os.getpid()) for task in tasks)
 
 
 # ----------------------------------------------------------------- a Dask cluster
@@ -321,4 +287,8 @@ def run_tasks(
     if client is not None:
         return _dask(tasks, client)
     jobs = max(1, min(jobs or _cores(), len(tasks)))
-    return _serial(tasks, progress) if jobs == 1 else _processes(tasks, jobs)
+    if jobs == 1:
+        return _serial(tasks, progress)
+    from .pool import processes
+
+    return processes(tasks, jobs)

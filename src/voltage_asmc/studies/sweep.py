@@ -111,6 +111,7 @@ def run_sweep(
     keep_timeseries: bool = False,
     metric: str = "rms_error_steady",
     progress: Callable[[int, int], None] | None = None,
+    retry_failed: bool = False,
 ) -> SweepOutcome:
     """Run every run of a sweep not yet recorded in ``out_dir/sweep.csv``.
 
@@ -122,6 +123,7 @@ def run_sweep(
         jobs: local worker processes (default: all cores); ignored with ``scheduler``.
         scheduler: address of a Dask distributed scheduler, e.g. ``tcp://host:8786``.
         resume: skip the runs already in ``sweep.csv`` (else an existing one is an error).
+        retry_failed: with ``resume``, run the runs recorded as failed again.
         metric: metric of the summary (a key of :data:`voltage_asmc.results.metrics.METRICS`).
         progress: ``progress(runs recorded, runs in the sweep)``.
 
@@ -130,13 +132,17 @@ def run_sweep(
             another sweep (or this one, without ``resume``).
     """
     check_metric(metric)
+    if retry_failed and not resume:
+        raise ConfigError("--retry-failed goes with --resume (it re-runs a sweep's failed runs)",
+                          "--retry-failed")  # fmt: skip
     sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
     _check_out(out)  # before anything runs
     # the base config must be valid by itself: it fixes the joints (the CSV columns)
     robot = cached_robot(config_from_dict(sw.base_data, sw.base))
     with cluster(scheduler) as client:  # reach the cluster before anything is written
-        return _run(sw, out, client, jobs, resume, keep_timeseries, metric, progress, robot)
+        how = (resume, retry_failed, keep_timeseries)
+        return _run(sw, out, client, jobs, how, metric, progress, robot)
 
 
 def _tasks(sw: Sweep, out: Path, done: set[int], keep_timeseries: bool) -> list[Task]:
@@ -160,8 +166,7 @@ def _run(
     out: Path,
     client,
     jobs: int | None,
-    resume: bool,
-    keep_timeseries: bool,
+    how: tuple[bool, bool, bool],
     metric: str,
     progress: Callable[[int, int], None] | None,
     robot: Robot,
@@ -172,8 +177,9 @@ def _run(
     joints, units = robot.names, [j.unit for j in robot.joints]
     columns = header(sw.keys, joints)
     out.mkdir(parents=True, exist_ok=True)
+    resume, retry_failed, keep_timeseries = how  # --resume, --retry-failed, --keep-timeseries
     _claim(out, sw, resume)
-    table = SweepTable.open(out / "sweep.csv", columns, resume=resume)
+    table = SweepTable.open(out / "sweep.csv", columns, resume=resume, retry_failed=retry_failed)
     done = table.recorded_ids()
     tasks = _tasks(sw, out, done, keep_timeseries)
     values = {run.run_id: run.values for run in sw.runs}

@@ -66,8 +66,12 @@ class SweepTable:
         self._fd: int | None = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o666)
 
     @classmethod
-    def open(cls, path: str | Path, header: list[str], *, resume: bool) -> SweepTable:
-        """Start ``path`` (header only) or, with ``resume``, continue it.
+    def open(
+        cls, path: str | Path, header: list[str], *, resume: bool, retry_failed: bool = False
+    ) -> SweepTable:
+        """Start ``path`` (header only) or, with ``resume``, continue it; with
+        ``retry_failed`` too, the failed runs' rows are dropped first (atomically), so
+        that those runs run again.
 
         Raises:
             ConfigError: the file exists without ``resume``, has another header,
@@ -110,6 +114,13 @@ class SweepTable:
                             path,
                         )
                     rows.setdefault(int(row[0]), row)
+        if retry_failed and rows:
+            status = header.index("status")
+            kept = {i: r for i, r in rows.items() if r[status] != "failed"}
+            if len(kept) < len(rows):
+                body = "".join(csv_line(r) for _, r in sorted(kept.items()))
+                atomic_write_text(path, csv_line(header) + body)
+                rows = kept
         table = cls(path, header, rows)
         if fresh:
             table._write(csv_line(header))
