@@ -1,0 +1,126 @@
+"""Shared helpers of the documentation generators (``docs/gen/*.py``).
+
+Every generator computes its figures from real runs of voltage-asmc (the public API or
+the command line) and writes Markdown fragments into ``docs/generated/``, which the
+pages pull in with ``--8<--`` (pymdownx.snippets). Each fragment ends with a line that
+says what was measured, the command that reproduces it and the class of machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+from collections.abc import Iterable, Sequence
+from importlib import metadata
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+GENERATED = ROOT / "docs" / "generated"
+
+
+def ensure_src_on_path() -> None:
+    """Import voltage-asmc from this checkout's ``src/`` (as the tests do)."""
+    src = str(ROOT / "src")
+    if src not in sys.path:
+        sys.path.insert(0, src)
+
+
+def parser(description: str) -> argparse.ArgumentParser:
+    """The options every run generator takes: ``--quick`` and ``--out DIR``."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument(
+        "--quick",
+        action="store_true",
+        help="short runs (for the tests); the fragments then say so",
+    )
+    ap.add_argument(
+        "--out",
+        type=Path,
+        default=GENERATED,
+        help="folder of the Markdown fragments (default: docs/generated)",
+    )
+    return ap
+
+
+def _is_virtual() -> bool:
+    """True on a virtual machine (the CPU flags of Linux name a hypervisor)."""
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return any(line.startswith("flags") and " hypervisor" in line for line in flags.splitlines())
+
+
+def hardware_class() -> str:
+    """A coarse description of the machine, e.g. '2-core x86_64 VM'."""
+    cores = os.cpu_count() or 1
+    kind = "VM" if _is_virtual() else "machine"
+    return f"{cores}-core {platform.machine()} {kind}"
+
+
+def versions() -> str:
+    """Python, Pinocchio and voltage-asmc versions, e.g. 'Python 3.11, pin 4.1.0'."""
+    parts = [f"Python {platform.python_version()}"]
+    for dist in ("pin", "numpy"):
+        try:
+            parts.append(f"{dist} {metadata.version(dist)}")
+        except metadata.PackageNotFoundError:
+            pass
+    ensure_src_on_path()
+    import voltage_asmc
+
+    parts.append(f"voltage-asmc {voltage_asmc.__version__}")
+    return ", ".join(parts)
+
+
+def provenance(what: str, command: str, quick: bool, quick_note: str = "") -> str:
+    """The closing line of a fragment: what was measured, how to repeat it, where."""
+    text = f"*{what} Reproduce with `{command}`. Measured on a {hardware_class()} ({versions()}).*"
+    if quick:
+        note = f" ({quick_note})" if quick_note else ""
+        text = (
+            f'!!! warning "Quick mode"\n    These figures come from `--quick`{note}, a '
+            f"shortened run for the tests; run the generator without `--quick` for the "
+            f"full figures.\n\n{text}"
+        )
+    return text + "\n"
+
+
+def md_table(header: Sequence[str], rows: Iterable[Sequence[object]], align: str = "") -> str:
+    """A Markdown table; ``align`` gives one character per column: 'l' or 'r'."""
+    header = list(header)
+    marks = [("---:" if a == "r" else "---") for a in (align or "l" * len(header))]
+    lines = ["| " + " | ".join(header) + " |", "| " + " | ".join(marks) + " |"]
+    for row in rows:
+        lines.append("| " + " | ".join(str(c) for c in row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def fmt(x: float, digits: int = 3) -> str:
+    """A number with ``digits`` significant digits, as the project's tables print them."""
+    if x == 0:
+        return "0"
+    ax = abs(x)
+    if 1e-2 <= ax < 1e4:
+        text = f"{x:.{digits}g}"
+    else:
+        text = f"{x:.{digits - 1}e}"
+        mant, exp = text.split("e")
+        text = f"{mant}e{int(exp):+03d}".replace("e+0", "e+").replace("e-0", "e-")
+    return text
+
+
+def per_joint(values: Sequence[float], digits: int = 3) -> str:
+    """'a / b / c' for per-joint values."""
+    return " / ".join(fmt(v, digits) for v in values)
+
+
+def write(out: Path, name: str, text: str) -> Path:
+    """Write fragment ``name`` into ``out`` (created) and return its path."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / name
+    path.write_text(text)
+    print(f"written {path}")
+    return path

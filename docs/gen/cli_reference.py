@@ -1,0 +1,147 @@
+"""Write docs/reference/cli.md: every command and option of ``voltage-asmc``.
+
+    python docs/gen/cli_reference.py            # rewrite the page
+    python docs/gen/cli_reference.py --check    # exit 1 if the page is stale
+
+Read from the command line itself (the typer app, through its click command), so the
+page lists exactly the arguments, options, defaults and help texts that ``--help``
+prints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import inspect
+import sys
+import types
+import typing
+from pathlib import Path
+
+from _common import ROOT, ensure_src_on_path
+
+ensure_src_on_path()
+
+from typer.models import ArgumentInfo, ParameterInfo  # noqa: E402
+from typer.utils import get_params_from_function  # noqa: E402
+
+from voltage_asmc.cli.app import app  # noqa: E402
+
+PAGE = ROOT / "docs" / "reference" / "cli.md"
+
+INTRO = """# Command line
+
+`voltage-asmc COMMAND [ARGS] [OPTIONS]` (also `python -m voltage_asmc.cli`). Every
+command that reads a config takes `--set key.path=value` (repeatable; the value is
+YAML) to override any [configuration](config.md) key without editing the file.
+
+Exit codes: 0 success; 2 bad input (malformed YAML, unknown key, wrong length,
+non-physical value, missing URDF or mesh: one paragraph naming the file and the field);
+3 a diverging simulation (the message says when and in which joint); 130 interrupted
+(Ctrl-C; a sweep or a tuning study keeps what finished). Nothing is written on an
+error: results go to a temporary folder that is moved into place at the end.
+
+!!! note "Generated page"
+    This page is written by `python docs/gen/cli_reference.py` from the command
+    line's own definitions; do not edit it by hand.
+"""
+
+
+def _cell(text: str) -> str:
+    return " ".join(text.split()).replace("|", "\\|")
+
+
+def _base(tp) -> tuple[object, bool]:
+    """(type, repeatable) of an annotation without ``None``."""
+    args = [a for a in typing.get_args(tp) if a is not type(None)]
+    if typing.get_origin(tp) in (typing.Union, types.UnionType) and len(args) == 1:
+        tp = args[0]
+    if typing.get_origin(tp) is list:
+        return typing.get_args(tp)[0], True
+    return tp, False
+
+
+def _kind(tp, info) -> str:
+    if tp is bool:
+        return "flag"
+    name = {Path: "path", str: "text", int: "integer", float: "number"}.get(tp, "value")
+    bounds = []
+    if getattr(info, "min", None) is not None:
+        bounds.append(f">= {info.min:g}")
+    if getattr(info, "max", None) is not None:
+        bounds.append(f"<= {info.max:g}")
+    return f"{name} ({', '.join(bounds)})" if bounds else name
+
+
+def _default(value) -> str:
+    if value is None or value is False or value is inspect.Parameter.empty or value is ...:
+        return ""
+    return f"`{value:g}`" if isinstance(value, float) else f"`{value}`"
+
+
+def parameters(callback) -> list[tuple[str, str, str, str, bool]]:
+    """(label, type, default, help, is_argument) of a command's parameters, as typer
+    reads them (``typer.utils.get_params_from_function``)."""
+    out = []
+    for name, meta in get_params_from_function(callback).items():
+        info = meta.default
+        if not isinstance(info, ParameterInfo) or getattr(info, "hidden", False):
+            continue
+        tp, repeatable = _base(meta.annotation)
+        is_argument = isinstance(info, ArgumentInfo)
+        if is_argument:
+            label = f"`{name.upper()}`"
+        else:
+            label = ", ".join(f"`{d}`" for d in info.param_decls) or f"`--{name}`"
+            if repeatable:
+                label += " (repeatable)"
+        required = info.default is ...
+        shown = "required" if required else _default(info.default)
+        out.append((label, _kind(tp, info), shown, _cell(info.help or ""), is_argument))
+    return out
+
+
+def command_section(name: str, callback, help_text: str | None) -> str:
+    params = parameters(callback)
+    args = " ".join(label.strip("`") for label, *_, arg in params if arg)
+    usage = f"voltage-asmc {name} {args} [OPTIONS]".replace("  ", " ")
+    out = [f"## `{name}`\n", f"```text\n{usage}\n```\n"]
+    doc = inspect.cleandoc(help_text or callback.__doc__ or "")
+    out.append(" ".join(doc.replace("``", "`").split()) + "\n")
+    if params:
+        out.append("| argument / option | type | default | meaning |")
+        out.append("| --- | --- | --- | --- |")
+        out.extend(
+            f"| {label} | {kind} | {default} | {text} |" for label, kind, default, text, _ in params
+        )
+        out.append("")
+    return "\n".join(out)
+
+
+def render() -> str:
+    parts = [INTRO]
+    for cmd in app.registered_commands:
+        name = cmd.name or cmd.callback.__name__.replace("_", "-")
+        parts.append(command_section(name, cmd.callback, cmd.help))
+    return "\n".join(p.rstrip("\n") + "\n" for p in parts)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="exit 1 if the page is stale")
+    ap.add_argument("--out", type=Path, default=PAGE)
+    args = ap.parse_args(argv)
+    text = render()
+    if args.check:
+        current = args.out.read_text() if args.out.is_file() else ""
+        if current != text:
+            print(f"{args.out} is stale: run python docs/gen/cli_reference.py")
+            return 1
+        return 0
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(f"written {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
