@@ -99,17 +99,15 @@ def md_table(header: Sequence[str], rows: Iterable[Sequence[object]], align: str
 
 
 def fmt(x: float, digits: int = 3) -> str:
-    """A number with ``digits`` significant digits, as the project's tables print them."""
+    """``x`` to ``digits`` significant digits: plain from 0.01 up to 10**digits, else
+    scientific without padding (6.8e-5, 9.7e3)."""
+    x = float(x)
     if x == 0:
         return "0"
-    ax = abs(x)
-    if 1e-2 <= ax < 1e4:
-        text = f"{x:.{digits}g}"
-    else:
-        text = f"{x:.{digits - 1}e}"
-        mant, exp = text.split("e")
-        text = f"{mant}e{int(exp):+03d}".replace("e+0", "e+").replace("e-0", "e-")
-    return text
+    if 1e-2 <= abs(x) < 10**digits:
+        return f"{x:.{digits}g}"
+    mant, exp = f"{x:.{digits - 1}e}".split("e")
+    return f"{mant}e{int(exp)}"
 
 
 def per_joint(values: Sequence[float], digits: int = 3) -> str:

@@ -1,0 +1,284 @@
+"""Tables of the page "Beyond the paper", from real runs of configs/scara.yaml.
+
+    python docs/gen/beyond.py [--quick] [--out DIR]
+
+Each table is a set of ``voltage_asmc.simulate`` runs of configs/scara.yaml with
+``--set``-style overrides (the same as ``voltage-asmc simulate configs/scara.yaml
+--set ...``). Writes ``beyond_bases.md``, ``beyond_switching.md``,
+``beyond_sensors.md``, ``beyond_payload.md`` and ``beyond_delay.md``.
+
+``--quick`` shortens every run to 3 s (steady window from 1 s, the payload event at 1 s).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import timeit
+from collections.abc import Sequence
+
+import numpy as np
+from _common import ROOT, ensure_src_on_path, md_table, parser, per_joint, provenance, write
+
+ensure_src_on_path()
+
+import voltage_asmc as va  # noqa: E402
+from voltage_asmc.controllers.basis import make_basis  # noqa: E402
+
+SCARA = ROOT / "configs" / "scara.yaml"
+PAYLOAD = ROOT / "configs" / "scara-payload.yaml"
+QUICK = ["simulation.duration=3", "metrics.steady_after=1"]
+QUICK_NOTE = "3 s runs, steady window from 1 s"
+SMC = '"controller={type: smc}"'
+
+
+def run(overrides: Sequence[str], quick: bool, config=SCARA) -> va.Result:
+    extra = QUICK if quick else []
+    cfg = va.load_config(config, overrides=[o.strip('"') for o in overrides] + extra)
+    return va.simulate(cfg)
+
+
+def command(overrides: Sequence[str], config: str = "configs/scara.yaml") -> str:
+    sets = " ".join(f"--set {o}" for o in overrides)
+    return f"voltage-asmc simulate {config} {sets}".strip()
+
+
+def m(result: va.Result, key: str, digits: int = 3) -> str:
+    return per_joint(result.metrics[key], digits)
+
+
+# ------------------------------------------------------------------ bases
+
+
+def basis_cost(name: str, terms: int, calls: int = 20_000) -> float:
+    """Mean cost of one Basis.evaluate call, in place [us]."""
+    basis = make_basis(name, terms, np.pi / 14)
+    out = np.empty(basis.size)
+    times = np.linspace(0.0, 28.0, calls)
+    best = min(timeit.repeat(lambda: [basis.evaluate(t, out) for t in times], number=1, repeat=3))
+    return best / calls * 1e6
+
+
+def bases(quick: bool) -> str:
+    cases = [
+        ("legendre (m = 4)", "legendre", 4),
+        ("chebyshev (m = 4)", "chebyshev", 4),
+        ("fourier (2 harmonics)", "fourier", 2),
+    ]
+    rows = []
+    for label, name, terms in cases:
+        r = run([f"controller.basis={name}", f"controller.terms={terms}"], quick)
+        rows.append(
+            [
+                label,
+                m(r, "rms_error_steady"),
+                m(r, "rms_voltage"),
+                m(r, "chattering"),
+                f"{basis_cost(name, terms):.1f}",
+            ]
+        )
+    head = [
+        "basis",
+        "rms_error_steady joint1 / 2 / 3",
+        "rms_voltage [V]",
+        "chattering [V/s]",
+        "basis cost [us/sample]",
+    ]
+    return md_table(head, rows)
+
+
+# ------------------------------------------------------------------ switching
+
+
+def switching(quick: bool) -> str:
+    cases = [
+        ("sign (eq. 32)", []),
+        ("sat, phi = 0.005", ["controller.switching=sat", "controller.phi=0.005"]),
+        ("sat, phi = 0.02", ["controller.switching=sat", "controller.phi=0.02"]),
+        ("sat, phi = 0.1", ["controller.switching=sat", "controller.phi=0.1"]),
+        ("tanh, phi = 0.02", ["controller.switching=tanh", "controller.phi=0.02"]),
+    ]
+    rows = []
+    for label, sets in cases:
+        r = run([SMC, *sets], quick)
+        rows.append([label, m(r, "chattering", 2), m(r, "rms_error_steady", 2)])
+    head = ["SMC switching", "chattering [V/s] joint1 / 2 / 3", "rms_error_steady joint1 / 2 / 3"]
+    return md_table(head, rows)
+
+
+# ------------------------------------------------------------------ sensors
+
+
+def velocity_error(result: va.Result, after: float) -> str:
+    """rms of q_dot_meas - q_dot for t >= after, per joint (0 without a velocity estimate)."""
+    if "q_dot_meas" not in result.signals:
+        return "0"
+    late = result.t >= after
+    diff = result["q_dot_meas"][late] - result["q_dot"][late]
+    return per_joint(np.sqrt(np.mean(diff**2, axis=0)), 2)
+
+
+COARSE = ["sensors.counts_per_rev=4096", "sensors.metres_per_count=1e-5"]
+FINE = ["sensors.counts_per_rev=131072", "sensors.metres_per_count=1e-6"]
+FILTERED = ["sensors.velocity=filtered", "sensors.filter_time_constant=0.002"]
+LEVANT = ["sensors.velocity=levant", "sensors.levant_L=20", "sensors.levant_substeps=4"]
+NOISE = ["sensors.noise_std=1e-5"]
+
+
+def sensors(quick: bool) -> str:
+    cases = [
+        ("ideal (the paper)", []),
+        ("4096 counts/rev, 10 um/count, velocity measured", COARSE),
+        ("same encoder, `filtered`, tau = 2 ms", COARSE + FILTERED),
+        ("same encoder, `levant`, L = 20, 4 substeps", COARSE + LEVANT),
+        ("2^17 counts/rev, 1 um/count, `filtered`, tau = 2 ms", FINE + FILTERED),
+        ("2^17 counts/rev, 1 um/count, `levant`, L = 20, 4 substeps", FINE + LEVANT),
+        ("noise 1e-5 rad or m, `filtered`, tau = 2 ms", NOISE + FILTERED),
+        ("noise 1e-5 rad or m, `levant`, L = 20, 4 substeps", NOISE + LEVANT),
+    ]
+    rows = []
+    for label, sets in cases:
+        r = run(sets, quick)
+        after = r.config["metrics"]["steady_after"]
+        rows.append(
+            [
+                label,
+                m(r, "rms_error_steady"),
+                m(r, "rms_voltage"),
+                m(r, "chattering", 2),
+                velocity_error(r, after),
+            ]
+        )
+    head = [
+        "sensors",
+        "rms_error_steady joint1 / 2 / 3",
+        "rms_voltage [V]",
+        "chattering [V/s]",
+        "rms of q_dot_meas - q_dot (steady window)",
+    ]
+    return md_table(head, rows) + "\n" + f"Example: `{command(COARSE + FILTERED)}`\n"
+
+
+# ------------------------------------------------------------------ payload
+
+
+def after_event(result: va.Result, t0: float) -> tuple[str, str, str]:
+    late = result.t >= t0
+    e = np.abs(result["q_d"][late] - result["q"][late])
+    rms = np.sqrt(np.mean(e**2, axis=0))
+    peak = np.max(e, axis=0)
+    u = np.max(np.abs(result["U"][late]), axis=0)
+    return per_joint(rms), per_joint(peak), per_joint(u)
+
+
+def payload(quick: bool) -> str:
+    extra = QUICK if quick else []
+    t0 = 1.0 if quick else 14.0
+    nominal = va.run_comparison(va.load_config(SCARA, overrides=extra))
+    at = ["plant.payload.time=1"] if quick else []
+    loaded = va.run_comparison(va.load_config(PAYLOAD, overrides=extra + at))
+    rows = []
+    for name in ("asmc", "smc", "dsmc"):
+        for label, runs in (("nominal", nominal), ("+ 2 kg", loaded)):
+            rows.append([name, label, *after_event(runs[name], t0)])
+    head = [
+        "controller",
+        "plant",
+        "rms error [rad, rad, m]",
+        "max abs(e) [rad, rad, m]",
+        "max abs(U) [V]",
+    ]
+    text = md_table(head, rows)
+    return text + (
+        f"\nAll after the event (t >= {t0:g} s), joint1 / joint2 / joint3; computed from the "
+        "logged q, q_d and U of `voltage-asmc compare configs/scara-payload.yaml` and "
+        "`voltage-asmc compare configs/scara.yaml`.\n"
+    )
+
+
+# ------------------------------------------------------------------ input delay
+
+
+def delay(quick: bool) -> str:
+    cases = [
+        ("asmc", 0.0),
+        ("asmc", 0.001),
+        ("asmc", 0.002),
+        ("asmc", 0.005),
+        ("asmc", 0.010),
+        ("asmc", 0.020),
+        ("asmc", 0.050),
+        ("smc", 0.0),
+        ("smc", 0.002),
+        ("smc", 0.005),
+        ("dsmc", 0.0),
+        ("dsmc", 0.005),
+        ("dsmc", 0.020),
+    ]
+    rows = []
+    for name, seconds in cases:
+        sets = [f'"controller={{type: {name}}}"', f"simulation.input_delay={seconds:g}"]
+        r = run(sets, quick)
+        sat = np.asarray(r.metrics["saturation_fraction"])
+        voltage = m(r, "rms_voltage")
+        if sat.any():
+            voltage += (
+                " (saturated " + " / ".join(f"{100 * s:.0f}" for s in sat) + " % of the time)"
+            )
+        label = "0" if seconds == 0 else f"{seconds * 1e3:g} ms"
+        rows.append([name, label, m(r, "rms_error_steady"), voltage, m(r, "chattering", 2)])
+    head = [
+        "controller",
+        "input_delay",
+        "rms_error_steady joint1 / 2 / 3",
+        "rms_voltage [V]",
+        "chattering [V/s]",
+    ]
+    return md_table(head, rows)
+
+
+# ------------------------------------------------------------------ main
+
+TABLES = {
+    "beyond_bases.md": (
+        bases,
+        "Three runs of configs/scara.yaml, one per basis; basis cost: `Basis.evaluate` "
+        "timed over 20,000 calls (best of 3).",
+        command(["controller.basis=fourier", "controller.terms=2"]),
+    ),
+    "beyond_switching.md": (
+        switching,
+        "The paper's SMC on configs/scara.yaml with each switching function.",
+        command([SMC, "controller.switching=sat", "controller.phi=0.1"]),
+    ),
+    "beyond_sensors.md": (
+        sensors,
+        "The proposed controller on configs/scara.yaml with each sensor model.",
+        command(COARSE + FILTERED),
+    ),
+    "beyond_payload.md": (
+        payload,
+        "Each controller on the nominal plant and with the 2 kg payload.",
+        "voltage-asmc compare configs/scara-payload.yaml",
+    ),
+    "beyond_delay.md": (
+        delay,
+        "Each controller on configs/scara.yaml with the input delay.",
+        command(["simulation.input_delay=0.01"]),
+    ),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+    for name, (make, what, cmd) in TABLES.items():
+        start = time.perf_counter()
+        text = make(args.quick)
+        wall = time.perf_counter() - start
+        what = f"{what} {wall:.0f} s wall for the table."
+        write(args.out, name, text + "\n" + provenance(what, cmd, args.quick, QUICK_NOTE))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
