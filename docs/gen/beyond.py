@@ -4,7 +4,7 @@
 
 Each table is a set of ``voltage_asmc.simulate`` runs of configs/scara.yaml with
 ``--set``-style overrides (the same as ``voltage-asmc simulate configs/scara.yaml
---set ...``). Writes ``beyond_bases.md``, ``beyond_switching.md``,
+--set ...``). Writes ``beyond_bases.md``, ``beyond_terms.md``, ``beyond_switching.md``,
 ``beyond_sensors.md``, ``beyond_payload.md`` and ``beyond_delay.md``.
 
 ``--quick`` shortens every run to 3 s (steady window from 1 s, the payload event at 1 s).
@@ -83,6 +83,27 @@ def bases(quick: bool) -> str:
         "rms_voltage [V]",
         "chattering [V/s]",
         "basis cost [us/sample]",
+    ]
+    return md_table(head, rows)
+
+
+def terms(quick: bool) -> str:
+    rows = []
+    for m_ in (0, 1, 2, 3, 4, 6, 8):
+        r = run([f"controller.terms={m_}"], quick)
+        rows.append(
+            [
+                f"{m_}" + (" (default)" if m_ == 4 else ""),
+                m(r, "rms_error_steady"),
+                m(r, "max_abs_error_steady"),
+                m(r, "chattering"),
+            ]
+        )
+    head = [
+        "terms m (zeta_0..zeta_m)",
+        "rms_error_steady joint1 / 2 / 3",
+        "max_abs_error_steady",
+        "chattering [V/s]",
     ]
     return md_table(head, rows)
 
@@ -246,6 +267,11 @@ TABLES = {
         "timed over 20,000 calls (best of 3).",
         command(["controller.basis=fourier", "controller.terms=2"]),
     ),
+    "beyond_terms.md": (
+        terms,
+        "The proposed controller on configs/scara.yaml with m + 1 Legendre terms.",
+        command(["controller.terms=6"]),
+    ),
     "beyond_switching.md": (
         switching,
         "The paper's SMC on configs/scara.yaml with each switching function.",
@@ -270,8 +296,12 @@ TABLES = {
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+    ap = parser(__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="*", choices=list(TABLES), help="write only these tables")
+    args = ap.parse_args(argv)
     for name, (make, what, cmd) in TABLES.items():
+        if args.only and name not in args.only:
+            continue
         start = time.perf_counter()
         text = make(args.quick)
         wall = time.perf_counter() - start

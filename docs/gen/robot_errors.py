@@ -63,6 +63,12 @@ CASES = [
         "Copy the names from the list in the message (the URDF's `<joint name=...>`).",
     ),
     Case(
+        "Actuated joints out of order",
+        "robot:\n  urdf: robot/arm.urdf\n  joints: [joint2, joint1, joint3]\n",
+        "List the actuated joints from the base outwards, in the order the message gives; "
+        "every per-joint list of the config follows that order.",
+    ),
+    Case(
         "A robot with a mimic joint (the Panda's fingers)",
         "robot: {example_robot_data: panda}\n",
         "Actuate the arm joints only and lock the others at a position: "

@@ -1,0 +1,60 @@
+"""What ``voltage-asmc simulate configs/scara.yaml`` prints and writes (page "Getting started").
+
+    python docs/gen/simulate.py [--quick] [--out DIR]
+
+Runs the command into a temporary folder and writes ``simulate_output.md``: the table it
+prints and the files it writes with their sizes. ``--quick`` simulates 3 s.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from _common import ROOT, parser, provenance, write
+
+
+def size(n: int) -> str:
+    for unit, scale in (("MB", 1e6), ("kB", 1e3)):
+        if n >= scale:
+            return f"{n / scale:.1f} {unit}"
+    return f"{n} B"
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+    extra = ["--set", "simulation.duration=3"] if args.quick else []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "scara"
+        cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", "configs/scara.yaml"]
+        cmd += ["--out", str(out), *extra]
+        env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "COLUMNS": "100"}
+        start = time.perf_counter()
+        done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+        wall = time.perf_counter() - start
+        if done.returncode != 0:
+            raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
+        printed = done.stdout.replace(str(out), "/home/me/voltage-asmc/results/scara")
+        files = sorted(p for p in out.rglob("*") if p.is_file())
+        listing = "\n".join(
+            f"{str(p.relative_to(out)):32s} {size(p.stat().st_size)}" for p in files
+        )
+    shown = "voltage-asmc simulate configs/scara.yaml" + (" " + " ".join(extra) if extra else "")
+    text = (
+        f"```text\n$ {shown}\n{printed.rstrip()}\n```\n\n"
+        f"The result folder `results/scara/`:\n\n```text\n{listing}\n```\n\n"
+    )
+    what = (
+        f"The output of the command, {wall:.0f} s wall (the wall time in the table's title "
+        "is the simulation loop alone)."
+    )
+    write(args.out, "simulate_output.md", text + provenance(what, shown, args.quick, "3 s run"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

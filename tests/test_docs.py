@@ -1,0 +1,104 @@
+"""The documentation: generated reference pages are current, the generators produce
+real tables, and the site builds with ``mkdocs build --strict`` (no warning)."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+GEN = ROOT / "docs" / "gen"
+
+
+def generator(name: str):
+    """Import docs/gen/<name>.py (the generators import their helpers from docs/gen)."""
+    if str(GEN) not in sys.path:
+        sys.path.insert(0, str(GEN))
+    spec = importlib.util.spec_from_file_location(f"docs_gen_{name}", GEN / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    ("name", "page"),
+    [("config_reference", "reference/config.md"), ("cli_reference", "reference/cli.md")],
+)
+def test_generated_reference_page_is_current(name, page):
+    """The committed page equals what its generator writes from the code today."""
+    committed = (ROOT / "docs" / page).read_text()
+    assert generator(name).render() == committed, (
+        f"docs/{page} is stale: run python docs/gen/{name}.py"
+    )
+
+
+def test_config_reference_lists_every_key_with_its_unit():
+    """Every field of the schema and of every controller's gains has a row."""
+    from voltage_asmc.config import Config, MotorsConfig, SimulationConfig
+    from voltage_asmc.controllers import REGISTRY
+
+    text = generator("config_reference").render()
+    for model in (MotorsConfig, SimulationConfig, *(c.Params for c in REGISTRY.values())):
+        for name, field in model.model_fields.items():
+            assert f"| `{field.alias or name}` |" in text, name
+    assert "| `R` | number, per joint | `1.26` | [ohm] | > 0 |" in text
+    assert "| `terms` | integer | `4` | [-] | >= 0, <= 50 |" in text
+    for section in Config.model_fields:
+        if section != "source":
+            assert f"{{ #{section} }}" in text, section
+
+
+def test_config_reference_refuses_an_undocumented_key(monkeypatch):
+    """A key without a description or a NOTES entry stops the generator."""
+    module = generator("config_reference")
+    monkeypatch.delitem(module.NOTES, "motors.R")
+    with pytest.raises(SystemExit, match="motors.R"):
+        module.render()
+
+
+def test_comparison_generator_quick_run(tmp_path):
+    """A real (shortened) compare run gives one table row per joint and controller,
+    with numbers in every metric column, and the claims table with the measured ratios."""
+    generator("comparison").main(["--quick", "--out", str(tmp_path)])
+    table = (tmp_path / "comparison_scara.md").read_text()
+    rows = [line for line in table.splitlines() if re.match(r"\| joint\d \[(rad|m)\] \|", line)]
+    assert len(rows) == 9
+    assert [r.split("|")[2].strip() for r in rows[:3]] == ["asmc", "smc", "dsmc"]
+    for row in rows:
+        cells = [c.strip().strip("*") for c in row.strip("|").split("|")][2:]
+        assert len(cells) == 8
+        assert all(float(c) >= 0 for c in cells)
+    assert "Quick mode" in table and "voltage-asmc compare configs/scara.yaml" in table
+    claims = (tmp_path / "comparison_claims.md").read_text()
+    ratio = re.search(r"chattering SMC / proposed \| ([0-9.e+-]+)", claims)
+    assert ratio and float(ratio.group(1)) > 100
+    assert (tmp_path / "comparison_dsmc.md").is_file()
+    assert not (tmp_path / "comparison_ur5.md").exists()
+
+
+@pytest.mark.slow
+def test_mkdocs_build_strict(tmp_path):
+    """The whole site builds without a single warning (broken link, missing include,
+    docstring the API reference cannot render, page missing from the nav)."""
+    pytest.importorskip("mkdocs")
+    pytest.importorskip("mkdocstrings")
+    site = tmp_path / "site"
+    done = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-f", "mkdocs.yml", "-d", site],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(ROOT / "src"), "NO_MKDOCS_2_WARNING": "1"},
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-4000:]
+    for page in ("index.html", "errata/index.html", "reference/config/index.html"):
+        assert (site / page).is_file(), page
+    errata = (site / "errata" / "index.html").read_text()
+    for anchor in ("erratum-eq-11", "erratum-eq-23", "erratum-eq-33", "erratum-saturation"):
+        assert f'id="{anchor}"' in errata, anchor
