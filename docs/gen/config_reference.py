@@ -353,7 +353,9 @@ def _clean_doc(doc: str | None) -> str:
     text = inspect.cleandoc(doc)
     text = re.sub(r":(?:class|func|mod|meth|data|attr):`~?([^`]+)`", r"`\1`", text)
     text = text.replace("``", "`")
-    return text
+    # "`motors:`: DC-motor constants" -> "DC-motor constants" (the heading names the section)
+    text = re.sub(r"^`[\w.]+:`:\s*", "", text)
+    return text[:1].upper() + text[1:]
 
 
 # ------------------------------------------------------------------ whole sections
