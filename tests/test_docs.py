@@ -61,6 +61,7 @@ def test_config_reference_refuses_an_undocumented_key(monkeypatch):
         module.render()
 
 
+@pytest.mark.slow
 def test_comparison_generator_quick_run(tmp_path):
     """A real (shortened) compare run gives one table row per joint and controller,
     with numbers in every metric column, and the claims table with the measured ratios."""
