@@ -53,6 +53,11 @@ def test_config_reference_lists_every_key_with_its_unit():
             assert f"{{ #{section} }}" in text, section
 
 
+def test_config_reference_notes_are_all_used():
+    """No entry of the generator's unit table is left over from a removed key."""
+    assert generator("config_reference").unused_notes() == []
+
+
 def test_config_reference_refuses_an_undocumented_key(monkeypatch):
     """A key without a description or a NOTES entry stops the generator."""
     module = generator("config_reference")

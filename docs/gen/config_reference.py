@@ -33,8 +33,9 @@ from pydantic import BaseModel  # noqa: E402
 from pydantic.fields import FieldInfo  # noqa: E402
 from pydantic_core import PydanticUndefined  # noqa: E402
 
-from voltage_asmc.config import Config  # noqa: E402
+from voltage_asmc.config import BASE, Config, KindSection  # noqa: E402
 from voltage_asmc.controllers import REGISTRY  # noqa: E402
+from voltage_asmc.signals import SECTIONS  # noqa: E402
 
 PAGE = ROOT / "docs" / "reference" / "config.md"
 
@@ -55,20 +56,17 @@ NOTES: dict[str, tuple[str, str]] = {
     "motors.r": ("-", "gear ratio, joint speed / motor speed, eq. (2)"),
     "motors.U_max": ("V", "voltage limit: the applied U is clipped to +-U_max"),
     "controller.type": ("", "a registered controller; the other keys are its gains"),
-    "trajectory.type": ("", "eq. (31): q_d = offset + amplitude (1 - cos(2 pi t / period))"),
-    "trajectory.amplitude": ("{q}", "A of eq. (31)"),
-    "trajectory.period": ("s", "T of eq. (31)"),
-    "trajectory.offset": ("{q}", "offset of eq. (31)"),
-    "disturbance.none.type": ("", "no disturbance (also `disturbance: none`)"),
-    "disturbance.pulse.type": ("", "rectangular pulse on the voltage equation (3)"),
+    "trajectory.type": ("", "a registered reference; the other keys are its parameters"),
+    "trajectory.cosine.amplitude": ("{q}", "A of eq. (31)"),
+    "trajectory.cosine.period": ("s", "T of eq. (31)"),
+    "trajectory.cosine.offset": ("{q}", "offset of eq. (31)"),
+    "disturbance.type": ("", "a registered disturbance; `disturbance: none` for none"),
     "disturbance.pulse.amplitude": ("V", "height of the pulse"),
     "disturbance.pulse.start": ("s", "start of the (first) pulse"),
     "disturbance.pulse.width": ("s", "duration of a pulse"),
     "disturbance.pulse.period": ("s", "repeat every period (default: one pulse)"),
-    "disturbance.step.type": ("", "step on the voltage equation (3)"),
     "disturbance.step.amplitude": ("V", "height of the step"),
     "disturbance.step.start": ("s", "time of the step"),
-    "disturbance.sine.type": ("", "offset + amplitude sin(2 pi frequency (t - start) + phase)"),
     "disturbance.sine.amplitude": ("V", "amplitude"),
     "disturbance.sine.frequency": ("Hz", "frequency"),
     "disturbance.sine.phase": ("rad", "phase at t = start"),
@@ -119,7 +117,6 @@ NOTES: dict[str, tuple[str, str]] = {
     "sensors.levant_lambda1": ("-", "gain of Levant's differentiator"),
     "sensors.levant_lambda0": ("-", "gain of Levant's differentiator"),
     "sensors.levant_substeps": ("-", "Euler steps of the differentiator per control period"),
-    "tune": ("", "read by `voltage-asmc tune` only"),
     "tune.params": ("", "`controller.<gain>`: its search range (table below)"),
     "tune.params.*.low": ("", "lower end of the range, in the gain's unit"),
     "tune.params.*.high": ("", "upper end of the range, in the gain's unit"),
@@ -142,7 +139,6 @@ NOTES: dict[str, tuple[str, str]] = {
         "",
         "sign (the paper) or a boundary layer: sat(s/phi), tanh(s/phi)",
     ),
-    "controllers.*.phi": ("", "boundary-layer width, in the unit of the sliding variable"),
     "controllers.asmc.phi": ("{q}/s", "boundary-layer width, in the unit of s"),
     "controllers.smc.phi": ("{q}/s", "boundary-layer width, in the unit of s"),
     "controllers.dsmc.phi": ("{q}/s^2", "boundary-layer width, in the unit of sigma_2"),
@@ -169,7 +165,9 @@ NOTES: dict[str, tuple[str, str]] = {
     "controllers.dsmc.anti_windup": ("", "clamp the integrated U_DSMC to +-U_max"),
 }
 
-#: sections in page order, with the key path under which their fields appear
+#: the NOTES keys looked up by the last render()
+USED: set[str] = set()
+
 INTRO = """# Configuration reference
 
 A config is one YAML file; every section is optional except `robot`. Relative paths in
@@ -179,6 +177,13 @@ per actuated joint, in the order of `robot.joints`; lengths are checked once the
 loaded. Unknown keys are errors (with a did-you-mean), and so are values outside the
 allowed range. Any key can be overridden from the command line with
 `--set section.key=value` (the value is YAML: `--set disturbance.amplitude=[1,2,3]`).
+
+A config may start with `{base}: other.yaml` (relative to the file that names it; chains
+are allowed): it then holds only what differs from that config. Its mappings are merged
+key by key into the base's and anything else replaces the base's value; a section whose
+`type` differs from the base's replaces it whole. A relative path a base gives stays
+relative to the base's own folder. `configs/tune-scara.yaml` is `configs/scara.yaml`
+plus a `tune:` section, written that way.
 
 Units are in brackets; `{q}` is the joint's unit (rad for revolute, m for prismatic
 joints) and `-` a dimensionless number.
@@ -332,9 +337,11 @@ def notes_for(field: FieldInfo, keys: list[str]) -> tuple[str, str]:
             return match.group(1), field.description[: match.start()].strip()
         for key in keys:
             if key in NOTES:
+                USED.add(key)
                 return NOTES[key][0], field.description
     for key in keys:
         if key in NOTES:
+            USED.add(key)
             return NOTES[key]
     raise SystemExit(
         f"config_reference: no unit/meaning for '{keys[0]}': give the field a "
@@ -354,8 +361,10 @@ def _clean_doc(doc: str | None) -> str:
     text = re.sub(r":(?:class|func|mod|meth|data|attr):`~?([^`]+)`", r"`\1`", text)
     text = text.replace("``", "`")
     # "`motors:`: DC-motor constants" -> "DC-motor constants" (the heading names the section)
-    text = re.sub(r"^`[\w.]+:`:\s*", "", text)
-    return text[:1].upper() + text[1:]
+    stripped = re.sub(r"^`[\w.]+:`:\s*", "", text)
+    if stripped != text and stripped[:1].isalpha():
+        stripped = stripped[:1].upper() + stripped[1:]
+    return stripped
 
 
 # ------------------------------------------------------------------ whole sections
@@ -376,10 +385,10 @@ def _section_of(field: FieldInfo) -> type[BaseModel] | None:
     return found[0] if len(found) == 1 else None
 
 
-def field_rows(model: type[BaseModel], path: str, note_keys) -> list[list[str]]:
+def field_rows(model: type[BaseModel], path: str, note_keys, skip=()) -> list[list[str]]:
     rows = []
     for name, field in model.model_fields.items():
-        if field.exclude:
+        if field.exclude or name in skip:
             continue
         key = field.alias or name
         kind, allowed = describe_type(field)
@@ -425,21 +434,38 @@ def section(model: type[BaseModel], path: str, level: int = 2) -> str:
     return "\n".join(out)
 
 
-def variant_section(models: list[type[BaseModel]], path: str) -> str:
-    """A discriminated union (``disturbance``): one table per ``type``."""
-    out = [heading(2, path)]
+def kinds_of(path: str) -> dict[str, type[BaseModel]]:
+    """Kind name -> parameter model of a section picked by ``type`` (controller,
+    trajectory, disturbance): the registries of the package."""
+    if path == "controller":
+        return {name: REGISTRY[name].Params for name in sorted(REGISTRY)}
+    return {name: cls.Params for name, cls in SECTIONS[path].kinds.items()}
+
+
+def kind_section(model: type[BaseModel], path: str) -> str:
+    """A section whose ``type`` picks a registered kind: the ``type`` row, then one
+    table per kind (the controllers' gains have their own chapter)."""
+    kinds = kinds_of(path)
+    out = [heading(2, path), _clean_doc(model.__doc__) + "\n"]
+    field = model.model_fields["type"]
+    unit, meaning = notes_for(field, [f"{path}.type"])
+    choices = ", ".join(f"`{k}`" for k in kinds)
     out.append(
-        f"`{path}: {{type: ...}}` picks one of the variants below; a mapping without "
-        f"`type` is a pulse, and `{path}: none` means no disturbance.\n"
+        table([["`type`", "choice", describe_default(field), _unit_cell(unit), choices, meaning]])
     )
-    for model in models:
-        tag = typing.get_args(model.model_fields["type"].annotation)[0]
-        out.append(heading(3, f"{path}.{tag}", f"`{path}: {{type: {tag}}}`"))
-        doc = _clean_doc(model.__doc__)
+    if path == "controller":
+        see = "see [Controller gains](#controller-gains)"
+        out.append(f"The other keys are the gains of that controller: {see}.\n")
+        return "\n".join(out)
+    for name, params in kinds.items():
+        out.append(heading(3, f"{path}.{name}", f"`{path}: {{type: {name}}}`"))
+        doc = _clean_doc(params.__doc__)
         if doc:
             out.append(doc + "\n")
-        rows = field_rows(model, path, lambda key, tag=tag: [f"{path}.{tag}.{key}"])
-        out.append(table(rows))
+        rows = field_rows(
+            params, path, lambda key, name=name: [f"{path}.{name}.{key}"], skip=("type",)
+        )
+        out.append(table(rows) if rows else "No parameters.\n")
     return "\n".join(out)
 
 
@@ -478,18 +504,18 @@ def controller_sections() -> str:
 
 def render() -> str:
     """The whole page as Markdown."""
-    parts = [INTRO]
+    USED.clear()
+    parts = [INTRO.replace("{base}", BASE)]
     for key, models in _submodels(Config):
         if key == "tune":
             parts.append(tune_section())
-        elif len(models) > 1:
-            parts.append(variant_section(models, key))
+        elif issubclass(models[0], KindSection):
+            parts.append(kind_section(models[0], key))
         else:
             parts.append(section(models[0], key))
-        if key == "controller":
-            parts.append("Its gains are listed under [Controller gains](#controller-gains).\n")
     parts.append(heading(2, "controllers"))
     unit, meaning = NOTES["controllers"]
+    USED.add("controllers")
     parts.append(
         f"{meaning[0].upper() + meaning[1:]}: one block per controller type, e.g. "
         "`controllers: {smc: {lambda: 10, gamma: 10}, dsmc: {L: 10}}`; each block holds "
@@ -498,6 +524,12 @@ def render() -> str:
     parts.append(controller_sections())
     text = "\n".join(p.rstrip("\n") + "\n" for p in parts)
     return re.sub(r"\n{3,}", "\n\n", text)
+
+
+def unused_notes() -> list[str]:
+    """NOTES entries that no field of the schema looked up (stale after a change)."""
+    render()
+    return sorted(set(NOTES) - USED)
 
 
 def main(argv: list[str] | None = None) -> int:

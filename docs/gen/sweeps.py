@@ -73,10 +73,6 @@ def run_sweep(path: Path, out: Path, jobs: int) -> tuple[list[dict[str, str]], f
     return rows, wall
 
 
-def _controller(row: dict[str, str], base: dict) -> str:
-    return row.get("controller.type") or base.get("controller", {}).get("type", "asmc")
-
-
 def _values(rows, key: str) -> np.ndarray:
     return np.array([float(r[key]) for r in rows])
 

@@ -37,10 +37,13 @@ def config_file(folder: Path, quick: bool) -> Path:
     if not quick:
         return CONFIG
     data = yaml.safe_load(CONFIG.read_text())
-    data["robot"]["urdf"] = str((CONFIG.parent / data["robot"]["urdf"]).resolve())
-    data["output"]["dir"] = str(folder / "scara")
-    data["simulation"]["duration"] = 3.0
-    data["metrics"]["steady_after"] = 1.0
+    if "base" in data:  # the config extends another one, relative to its own folder
+        data["base"] = str((CONFIG.parent / data["base"]).resolve())
+    else:
+        data["robot"]["urdf"] = str((CONFIG.parent / data["robot"]["urdf"]).resolve())
+    data["output"] = {"dir": str(folder / "scara")}
+    data["simulation"] = {**data.get("simulation", {}), "duration": 3.0}
+    data["metrics"] = {**data.get("metrics", {}), "steady_after": 1.0}
     data["tune"].update(trials=4, duration=2.0, startup_trials=2)
     copy = folder / CONFIG.name
     copy.write_text(yaml.safe_dump(data, sort_keys=False))
