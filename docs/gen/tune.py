@@ -73,25 +73,25 @@ def gain_keys(rows: list[dict[str, str]]) -> list[str]:
     return [k for k in rows[0] if k.startswith("controller.")]
 
 
-def study_table(rows: list[dict[str, str]], baseline_gains: dict, serial=None) -> str:
+def study_table(rows: list[dict[str, str]], serial=None) -> str:
     keys = gain_keys(rows)
     base = next(r for r in rows if r["baseline"] == "true")
     best = best_row(rows)
     head = ["gains", "trial", *(k.removeprefix("controller.") for k in keys)]
     head += ["IAE", "effort", "chattering", "cost J"]
 
-    def line(label, row, gains):
-        cells = [label, row["number"], *(f"{float(gains[k]):.4g}" for k in keys)]
+    def line(label, row):
+        cells = [label, row["number"], *(f"{float(row[k]):.4g}" for k in keys)]
         cells += [fmt(float(row[t]), 3) for t in ("iae", "effort", "chattering")]
         return cells + [
             f"**{fmt(float(row['cost']), 4)}**" if row is best else fmt(float(row["cost"]), 4)
         ]
 
-    table = [line("the config's own (baseline)", base, baseline_gains)]
-    table.append(line("best, `--jobs 2`", best, best))
+    table = [line("the config's own (baseline)", base)]
+    table.append(line("best, `--jobs 2`", best))
     if serial is not None:
         sbest = best_row(serial)
-        table.append(line("best, `--jobs 1`", sbest, sbest))
+        table.append(line("best, `--jobs 1`", sbest))
     note = (
         "\nIAE, effort and chattering are the joint means of the terms divided by the "
         "baseline's (so 1 at the baseline); J is their weighted sum.\n"
@@ -134,14 +134,12 @@ def main(argv: list[str] | None = None) -> int:
         rows, wall = run_tune(config, folder / "tune", 2)
         serial, serial_wall = (None, None) if quick else run_tune(config, folder / "serial", 1)
         cfg = va.load_config(config)
-        own = cfg.controller_params().model_dump(by_alias=True)
-        baseline = {k: own[k.removeprefix("controller.")] for k in gain_keys(rows)}
         trials = len(rows)
         what = f"{trials} trials, {wall:.0f} s wall with `--jobs 2`"
         if serial_wall is not None:
             what += f", {serial_wall:.0f} s with `--jobs 1`"
         cmd = "voltage-asmc tune configs/tune-scara.yaml --jobs 2"
-        text = study_table(rows, baseline, serial)
+        text = study_table(rows, serial)
         write(
             args.out, "tune_study.md", text + "\n" + provenance(what + ".", cmd, quick, QUICK_NOTE)
         )
