@@ -66,6 +66,17 @@ def test_config_reference_refuses_an_undocumented_key(monkeypatch):
         module.render()
 
 
+def test_every_generated_fragment_is_included_once():
+    """The pages include exactly the fragments in docs/generated (none missing, none
+    left over from a removed table)."""
+    pages = [p for p in (ROOT / "docs").rglob("*.md") if "generated" not in p.parts]
+    included = []
+    for page in pages:
+        included += re.findall(r'^--8<-- "([^"]+)"$', page.read_text(), flags=re.M)
+    files = sorted(p.name for p in (ROOT / "docs" / "generated").glob("*.md"))
+    assert sorted(included) == files
+
+
 @pytest.mark.slow
 def test_comparison_generator_quick_run(tmp_path):
     """A real (shortened) compare run gives one table row per joint and controller,
