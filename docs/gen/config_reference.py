@@ -434,12 +434,18 @@ def section(model: type[BaseModel], path: str, level: int = 2) -> str:
     return "\n".join(out)
 
 
+def builtin(registry: dict[str, type]) -> dict[str, type]:
+    """The kinds the package itself registers, in registry order (a script or a test
+    may register more at run time; they are not part of the reference)."""
+    return {n: c for n, c in registry.items() if c.__module__.startswith("voltage_asmc.")}
+
+
 def kinds_of(path: str) -> dict[str, type[BaseModel]]:
     """Kind name -> parameter model of a section picked by ``type`` (controller,
     trajectory, disturbance): the registries of the package."""
     if path == "controller":
-        return {name: REGISTRY[name].Params for name in sorted(REGISTRY)}
-    return {name: cls.Params for name, cls in SECTIONS[path].kinds.items()}
+        return {name: cls.Params for name, cls in sorted(builtin(REGISTRY).items())}
+    return {name: cls.Params for name, cls in builtin(SECTIONS[path].kinds).items()}
 
 
 def kind_section(model: type[BaseModel], path: str) -> str:
@@ -488,8 +494,7 @@ def controller_sections() -> str:
         "`controller:` block with only a `type` takes the gains of `controllers.<type>` "
         "when the config has that block, else the defaults.\n",
     ]
-    for name in sorted(REGISTRY):
-        cls = REGISTRY[name]
+    for name, cls in sorted(builtin(REGISTRY).items()):
         out.append(heading(3, f"controllers.{name}", f"`{name}`"))
         doc = _clean_doc(cls.__doc__)
         if doc:
