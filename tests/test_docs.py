@@ -42,8 +42,11 @@ def test_config_reference_lists_every_key_with_its_unit():
     from voltage_asmc.config import Config, MotorsConfig, SimulationConfig
     from voltage_asmc.controllers import REGISTRY
 
-    text = generator("config_reference").render()
-    for model in (MotorsConfig, SimulationConfig, *(c.Params for c in REGISTRY.values())):
+    module = generator("config_reference")
+    text = module.render()
+    own = module.builtin(REGISTRY)
+    assert {"asmc", "smc", "dsmc"} <= set(own)
+    for model in (MotorsConfig, SimulationConfig, *(c.Params for c in own.values())):
         for name, field in model.model_fields.items():
             assert f"| `{field.alias or name}` |" in text, name
     assert "| `R` | number, per joint | `1.26` | [ohm] | > 0 |" in text
