@@ -105,17 +105,17 @@ def claims(runs: dict[str, va.Result]) -> str:
             f"{fmt(u_max)}; {fmt(sat)}",
         ],
         [
-            "(transient) the proposed controller settles faster than DSMC",
+            "the proposed controller tracks better than DSMC in the transient",
             "last time abs(e) > 1e-3 before the pulse, proposed / DSMC [s]",
             f"{_range(settle_time(runs['asmc']))} / {_range(settle_time(runs['dsmc']))}",
         ],
         [
-            "(smoothness) DSMC against the proposed controller",
+            "(not claimed) DSMC against the proposed controller on chattering",
             "chattering DSMC / proposed",
             _range(chat["dsmc"] / chat["asmc"]),
         ],
     ]
-    return md_table(["claim of the paper", "measured", "value (range over joints)"], rows)
+    return md_table(["claim of Section V", "measured", "value (range over joints)"], rows)
 
 
 def dsmc_reaching(result: va.Result) -> str:
