@@ -8,7 +8,7 @@ model of every registered controller (``voltage_asmc.controllers.REGISTRY[name].
 key, type, default, allowed values (from the field constraints: ``gt``, ``ge``, ``le``,
 ``Literal`` choices) and, for each key, its unit and meaning. A field's
 ``description`` gives both ("armature resistance [ohm]": the last bracket is the unit);
-a field without one is looked up in :data:`NOTES` below, and a key found in neither
+a field without one is looked up in ``config_units.NOTES``, and a key found in neither
 stops the generator, so a new key cannot reach the page undocumented.
 """
 
@@ -16,154 +16,24 @@ from __future__ import annotations
 
 import argparse
 import inspect
-import json
-import math
 import re
 import sys
-import types
-import typing
 from pathlib import Path
 
 from _common import ROOT, ensure_src_on_path
 
 ensure_src_on_path()
 
-from annotated_types import Ge, Gt, Le, Lt  # noqa: E402
+from _schema import describe_default, describe_type, strip_annotated, union_args  # noqa: E402
+from config_units import NOTES  # noqa: E402
 from pydantic import BaseModel  # noqa: E402
 from pydantic.fields import FieldInfo  # noqa: E402
-from pydantic_core import PydanticUndefined  # noqa: E402
 
 from voltage_asmc.config import BASE, Config, KindSection  # noqa: E402
 from voltage_asmc.controllers import REGISTRY  # noqa: E402
 from voltage_asmc.signals import SECTIONS  # noqa: E402
 
 PAGE = ROOT / "docs" / "reference" / "config.md"
-
-#: key -> (unit, meaning) for fields whose schema gives no ``description``. Keys are
-#: dotted paths; ``disturbance.<type>.<key>``, ``tune.params.*.<key>`` and
-#: ``controllers.<name>.<key>`` name the variant. Units in brackets as in the code;
-#: "-" is dimensionless, "" not a quantity; {q} is the joint's unit (rad or m).
-NOTES: dict[str, tuple[str, str]] = {
-    "robot.urdf": ("", "URDF file, relative to the config file"),
-    "robot.example_robot_data": ("", "name of an example-robot-data robot (`voltage-asmc robots`)"),
-    "robot.joints": ("", "actuated joints, in control order (default: every movable joint)"),
-    "robot.locked": ("{q}", "joints held at a fixed position, name: value"),
-    "motors.R": ("ohm", "armature resistance, eq. (3)"),
-    "motors.L": ("H", "armature inductance, eq. (3)"),
-    "motors.Km": ("N m/A", "torque constant = back-EMF constant [V s/rad], eqs. (2)-(3)"),
-    "motors.Jm": ("kg m^2", "rotor inertia, eq. (2)"),
-    "motors.Bm": ("N m s/rad", "rotor viscous friction, eq. (2)"),
-    "motors.r": ("-", "gear ratio, joint speed / motor speed, eq. (2)"),
-    "motors.U_max": ("V", "voltage limit: the applied U is clipped to +-U_max"),
-    "controller.type": ("", "a registered controller; the other keys are its gains"),
-    "trajectory.type": ("", "a registered reference; the other keys are its parameters"),
-    "trajectory.cosine.amplitude": ("{q}", "A of eq. (31)"),
-    "trajectory.cosine.period": ("s", "T of eq. (31)"),
-    "trajectory.cosine.offset": ("{q}", "offset of eq. (31)"),
-    "disturbance.type": ("", "a registered disturbance; `disturbance: none` for none"),
-    "disturbance.pulse.amplitude": ("V", "height of the pulse"),
-    "disturbance.pulse.start": ("s", "start of the (first) pulse"),
-    "disturbance.pulse.width": ("s", "duration of a pulse"),
-    "disturbance.pulse.period": ("s", "repeat every period (default: one pulse)"),
-    "disturbance.step.amplitude": ("V", "height of the step"),
-    "disturbance.step.start": ("s", "time of the step"),
-    "disturbance.sine.amplitude": ("V", "amplitude"),
-    "disturbance.sine.frequency": ("Hz", "frequency"),
-    "disturbance.sine.phase": ("rad", "phase at t = start"),
-    "disturbance.sine.offset": ("V", "constant part"),
-    "disturbance.sine.start": ("s", "d = 0 before start"),
-    "initial.q": ("{q}", "q(0)"),
-    "initial.q_dot": ("{q}/s", "q_dot(0)"),
-    "initial.Ia": ("A", "armature currents Ia(0)"),
-    "simulation.duration": ("s", "simulated time"),
-    "simulation.control_period": (
-        "s",
-        "Ts: the controller is sampled, its U held (zero-order hold)",
-    ),
-    "simulation.step": ("s", "fixed RK4 step of the plant; <= control_period and divides it"),
-    "simulation.max_speed": (
-        "{q}/s",
-        "divergence guard: a run stops when any abs(q_dot) exceeds it",
-    ),
-    "simulation.log_every": ("-", "keep every k-th control sample (and the last) in the log"),
-    "simulation.input_delay": (
-        "s",
-        "U computed at t_k is applied at t_k + delay; a multiple of Ts",
-    ),
-    "metrics.steady_after": ("s", "start of the 'steady' window of the *_steady metrics"),
-    "output.dir": ("", "result folder, relative to the config file"),
-    "controllers": ("", "gains per controller type, read by compare and sweeps"),
-    "plant.mass_scale": ("-", "scales a link's whole inertia (mass and rotational), COM kept"),
-    "plant.inertia_scale": ("-", "scales only a link's rotational inertia about its COM"),
-    "plant.payload": ("", "a rigid payload added to one link during the run"),
-    "plant.payload.link": ("", "link (URDF name) the payload is fixed to"),
-    "plant.payload.mass": ("kg", "payload mass"),
-    "plant.payload.time": ("s", "applied at the first control sample t_k >= time"),
-    "plant.payload.com": ("m", "centre of mass in the link's URDF frame, [x, y, z]"),
-    "plant.payload.inertia": (
-        "kg m^2",
-        "about the COM: [ixx, iyy, izz] or [ixx, ixy, ixz, iyy, iyz, izz]",
-    ),
-    "plant.friction_viscous": ("N m s/rad or N s/m", "link-side viscous friction b_v"),
-    "plant.friction_coulomb": ("N m or N", "link-side Coulomb friction tau_c"),
-    "plant.coulomb_smoothing": ("{q}/s", "w of tanh(q_dot / w) for sgn(q_dot); 0: exact sign"),
-    "sensors.counts_per_rev": ("-", "encoder counts per revolution (revolute joints); 0: exact"),
-    "sensors.metres_per_count": ("m", "encoder resolution of prismatic joints; 0: exact"),
-    "sensors.noise_std": ("{q}", "standard deviation of Gaussian noise on q"),
-    "sensors.seed": ("", "seed of the noise generator"),
-    "sensors.velocity": ("", "q_dot the controller sees: exact (true, measured), filtered, levant"),
-    "sensors.filter_time_constant": ("s", "tau of the low-pass of `velocity: filtered`"),
-    "sensors.levant_L": ("{q}/s^2", "bound on abs(q_ddot), required by `velocity: levant`"),
-    "sensors.levant_lambda1": ("-", "gain of Levant's differentiator"),
-    "sensors.levant_lambda0": ("-", "gain of Levant's differentiator"),
-    "sensors.levant_substeps": ("-", "Euler steps of the differentiator per control period"),
-    "tune.params": ("", "`controller.<gain>`: its search range (table below)"),
-    "tune.params.*.low": ("", "lower end of the range, in the gain's unit"),
-    "tune.params.*.high": ("", "upper end of the range, in the gain's unit"),
-    "tune.params.*.log": ("", "sample on a log scale (needs low > 0)"),
-    "tune.params.*.type": ("", "int for integer gains (e.g. controller.terms)"),
-    "tune.weights.iae": ("-", "weight of the normalised IAE"),
-    "tune.weights.effort": ("-", "weight of the normalised rms(U) / U_max"),
-    "tune.weights.chattering": ("-", "weight of the normalised chattering"),
-    "tune.trials": ("-", "finished trials, the baseline included (default of --trials)"),
-    "tune.seed": ("-", "seed of Optuna's TPE sampler (default of --seed)"),
-    "tune.startup_trials": ("-", "random trials before TPE models the cost"),
-    "tune.duration": ("s", "duration of each tuning run (default: simulation.duration)"),
-    "tune.penalty": ("-", "cost of a failed or diverging trial"),
-    "tune.reference": ("", "normalisers per joint (tune writes them into best.yaml)"),
-    "tune.reference.iae": ("{q} s", "IAE of the reference gains"),
-    "tune.reference.effort": ("-", "rms(U) / U_max of the reference gains"),
-    "tune.reference.chattering": ("V/s", "chattering of the reference gains"),
-    # gains of the registered controllers
-    "controllers.*.switching": (
-        "",
-        "sign (the paper) or a boundary layer: sat(s/phi), tanh(s/phi)",
-    ),
-    "controllers.asmc.phi": ("{q}/s", "boundary-layer width, in the unit of s"),
-    "controllers.smc.phi": ("{q}/s", "boundary-layer width, in the unit of s"),
-    "controllers.dsmc.phi": ("{q}/s^2", "boundary-layer width, in the unit of sigma_2"),
-    "controllers.asmc.lambda": (
-        "1/s",
-        "slope of the sliding surface s = e_dot + lambda e, eq. (9)",
-    ),
-    "controllers.asmc.eta": ("V/{q}", "rate of rho_hat_dot = eta abs(s), eq. (29)"),
-    "controllers.asmc.theta": ("V/{q}", "rate of P_hat_dot = theta s Psi, eq. (23) as corrected"),
-    "controllers.asmc.vartheta": ("V/{q}", "rate of eps_hat_dot = vartheta s, eq. (27)"),
-    "controllers.asmc.k": ("V s/{q}", "gain of the robust term U_r = eps_hat + k s, eq. (25)"),
-    "controllers.asmc.omega0": ("rad/s", "x = sin(omega0 t) of the basis, eq. (14)"),
-    "controllers.asmc.terms": ("-", "m: degree of zeta_0..zeta_m (fourier: harmonics)"),
-    "controllers.asmc.basis": ("", "orthogonal basis of the estimator, eqs. (14)-(16)"),
-    "controllers.smc.lambda": ("1/s", "slope of the sliding surface, eq. (9)"),
-    "controllers.smc.gamma": ("V", "Gamma_smc of eq. (32), a bound on abs(Y + d)"),
-    "controllers.dsmc.rho1": ("1/s", "varrho_1: weight of e in sigma_1, eq. (33)"),
-    "controllers.dsmc.rho2": ("1/s^2", "varrho_2: weight of int(e) in sigma_1, eq. (33)"),
-    "controllers.dsmc.b1": ("1/s", "weight of sigma_1 in sigma_2, eq. (33)"),
-    "controllers.dsmc.b2": ("1/s^2", "weight of int(sigma_1) in sigma_2, eq. (33)"),
-    "controllers.dsmc.L": ("V/s", "L_dsmc: switching gain of U_dot, eqs. (33)-(34)"),
-    "controllers.dsmc.acceleration": ("", "e_ddot of sigma_2: the plant's (measured) or filtered"),
-    "controllers.dsmc.filter_time_constant": ("s", "tau of the filtered derivative"),
-    "controllers.dsmc.anti_windup": ("", "clamp the integrated U_DSMC to +-U_max"),
-}
 
 #: the NOTES keys looked up by the last render()
 USED: set[str] = set()
@@ -195,137 +65,6 @@ joints) and `-` a dimensionless number.
 """
 
 
-# ------------------------------------------------------------------ describing one field
-
-
-def _strip_annotated(tp):
-    """(base type, constraints) of ``Annotated[float, Field(gt=0)]`` and plain types."""
-    constraints = []
-    while typing.get_origin(tp) is typing.Annotated:
-        args = typing.get_args(tp)
-        tp = args[0]
-        for meta in args[1:]:
-            constraints.extend(meta.metadata if isinstance(meta, FieldInfo) else [meta])
-    return tp, constraints
-
-
-def _union_args(tp) -> list:
-    if typing.get_origin(tp) in (typing.Union, types.UnionType):
-        return list(typing.get_args(tp))
-    return [tp]
-
-
-def _bounds(constraints) -> str:
-    parts = []
-    for c in constraints:
-        if isinstance(c, Gt):
-            parts.append(f"> {c.gt:g}")
-        elif isinstance(c, Ge):
-            parts.append(f">= {c.ge:g}")
-        elif isinstance(c, Lt):
-            parts.append(f"< {c.lt:g}")
-        elif isinstance(c, Le):
-            parts.append(f"<= {c.le:g}")
-    return ", ".join(parts)
-
-
-def _scalar_name(tp) -> str:
-    if tp is bool:
-        return "boolean"
-    if tp is int:
-        return "integer"
-    if tp is float:
-        return "number"
-    if tp is str:
-        return "string"
-    if inspect.isclass(tp) and issubclass(tp, BaseModel):
-        return "section"
-    origin = typing.get_origin(tp)
-    if origin is list:
-        (item,) = typing.get_args(tp)
-        return f"list of {_scalar_name(_strip_annotated(item)[0])}s"
-    if origin is dict:
-        key, value = typing.get_args(tp)
-        value = _strip_annotated(value)[0]
-        inner = "mapping" if typing.get_origin(value) is dict else _scalar_name(value)
-        return f"mapping of {_scalar_name(key)} to {inner}"
-    return getattr(tp, "__name__", str(tp))
-
-
-def _literal_values(tp) -> list | None:
-    if typing.get_origin(tp) is typing.Literal:
-        return list(typing.get_args(tp))
-    return None
-
-
-def _yaml_value(value) -> str:
-    if value is True:
-        return "true"
-    if value is False:
-        return "false"
-    if value is None:
-        return "null"
-    if isinstance(value, float):
-        return f"{value:g}"
-    return str(value)
-
-
-def describe_type(field: FieldInfo) -> tuple[str, str]:
-    """(type, allowed) of a field, e.g. ('number, per joint', '> 0')."""
-    members = _union_args(field.annotation)
-    optional = type(None) in members
-    members = [m for m in members if m is not type(None)]
-    bounds = _bounds(field.metadata)
-    names: list[str] = []
-    per_joint = False
-    for member in members:
-        base, constraints = _strip_annotated(member)
-        bounds = bounds or _bounds(constraints)
-        literal = _literal_values(base)
-        if literal is not None:
-            names.append("one of")
-            choices = ", ".join(f"`{_yaml_value(v)}`" for v in literal)
-            return "choice", choices
-        if typing.get_origin(base) is list and len(members) > 1:
-            item, item_constraints = _strip_annotated(typing.get_args(base)[0])
-            bounds = bounds or _bounds(item_constraints)
-            per_joint = True
-            continue
-        names.append(_scalar_name(base))
-    kind = " or ".join(dict.fromkeys(names))
-    if per_joint:
-        kind += ", per joint"
-    if optional:
-        kind += " (optional)"
-    if field.metadata and not bounds:
-        for c in field.metadata:
-            if getattr(c, "min_length", None):
-                bounds = f"at least {c.min_length} entry"
-    return kind, bounds
-
-
-def describe_default(field: FieldInfo) -> str:
-    if field.default_factory is not None:
-        value = field.default_factory()
-        if isinstance(value, BaseModel):
-            return "(section defaults)"
-    elif field.default is PydanticUndefined:
-        return "**required**"
-    else:
-        value = field.default
-    if isinstance(value, BaseModel):
-        return "(section defaults)"
-    if isinstance(value, list | dict):
-        return (
-            "`" + json.dumps(value) + "`"
-            if value
-            else ("`[]`" if isinstance(value, list) else "`{}`")
-        )
-    if isinstance(value, float) and math.isclose(value, math.pi / 14):
-        return "`pi / 14`"
-    return f"`{_yaml_value(value)}`"
-
-
 _UNIT = re.compile(r"\s*\[([^\[\]]+)\]\s*$")
 
 
@@ -345,7 +84,7 @@ def notes_for(field: FieldInfo, keys: list[str]) -> tuple[str, str]:
             return NOTES[key]
     raise SystemExit(
         f"config_reference: no unit/meaning for '{keys[0]}': give the field a "
-        f"description ending in [unit] or add it to NOTES"
+        f"description ending in [unit] or add it to docs/gen/config_units.py"
     )
 
 
@@ -380,8 +119,8 @@ def heading(level: int, path: str, title: str | None = None) -> str:
 
 
 def _section_of(field: FieldInfo) -> type[BaseModel] | None:
-    base, _ = _strip_annotated(field.annotation)
-    found = [m for m in _union_args(base) if inspect.isclass(m) and issubclass(m, BaseModel)]
+    base, _ = strip_annotated(field.annotation)
+    found = [m for m in union_args(base) if inspect.isclass(m) and issubclass(m, BaseModel)]
     return found[0] if len(found) == 1 else None
 
 
@@ -417,8 +156,8 @@ def _submodels(model: type[BaseModel]) -> list[tuple[str, list[type[BaseModel]]]
     """(key, models) of the fields of ``model`` that are sections (or unions of them)."""
     out = []
     for name, field in model.model_fields.items():
-        base, _ = _strip_annotated(field.annotation)
-        found = [m for m in _union_args(base) if inspect.isclass(m) and issubclass(m, BaseModel)]
+        base, _ = strip_annotated(field.annotation)
+        found = [m for m in union_args(base) if inspect.isclass(m) and issubclass(m, BaseModel)]
         if found:
             out.append((field.alias or name, found))
     return out
