@@ -403,7 +403,7 @@ def compare_voltages_figure(results: Mapping[str, Result]) -> Figure:
 
 
 def disturbance_window(result: Result, pad: float | None = None) -> tuple[float, float] | None:
-    """[t0, t1] [s]: the span where d != 0 widened by ``pad`` before and 2 ``pad``
+    """(t0, t1) in s: the span where d != 0 widened by ``pad`` before and 2 ``pad``
     after (default pad: half the span), clipped to the run; None if d = 0 throughout."""
     on = np.flatnonzero(np.any(result["d"] != 0, axis=1))
     if len(on) == 0:
