@@ -204,7 +204,7 @@ def test_validate_checks_the_output_folder(configs, tmp_path, capfd):
 @pytest.mark.parametrize(
     "argv, words",
     [
-        (["--set", "controller.lambda", "5"], ["--set controller.lambda=5"]),
+        (["--set", "controller.lambda", "5"], ["--set controller.lambda=5", "key.path=value"]),
         (["--set", "controller.lambda"], ["--set controller.lambda=VALUE"]),
     ],
 )

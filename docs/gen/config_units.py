@@ -15,6 +15,7 @@ NOTES: dict[str, tuple[str, str]] = {
     "robot.example_robot_data": ("", "name of an example-robot-data robot (`voltage-asmc robots`)"),
     "robot.joints": ("", "actuated joints, in control order (default: every movable joint)"),
     "robot.locked": ("{q}", "joints held at a fixed position, name: value"),
+    "robot.limits": ("{q}", "position limits replacing the URDF's, name: [lower, upper]"),
     "motors.R": ("ohm", "armature resistance, eq. (3)"),
     "motors.L": ("H", "armature inductance, eq. (3)"),
     "motors.Km": ("N m/A", "torque constant = back-EMF constant [V s/rad], eqs. (2)-(3)"),

@@ -102,7 +102,7 @@ def _set_without_equals(argv: list[str]) -> ConfigError | None:
                 argv[i + 2] if i + 2 < len(argv) and not argv[i + 2].startswith("-") else "VALUE"
             )
             return ConfigError(
-                f"--set takes key=value as one argument: write --set {key}={value}", "--set"
+                f"--set takes key.path=value as one argument: write --set {key}={value}", "--set"
             )
     return None
 

@@ -17,7 +17,7 @@ SetOption = Annotated[
 ]
 
 FormatOption = Annotated[
-    str, typer.Option("--format", metavar="png|svg|pdf", help="Figure file format.")
+    str, typer.Option("--format", metavar="FORMAT", help="Figure file format: png, svg or pdf.")
 ]
 
 ForceOption = Annotated[

@@ -291,4 +291,9 @@ def run_tasks(
         return _serial(tasks, progress)
     from .pool import processes
 
-    return processes(tasks, jobs)
+    return processes(tasks, jobs, run_one, _worker_died)
+
+
+def _worker_died(task: Task, reason: str) -> RunRecord:
+    """The record of a run whose worker process died under it (twice)."""
+    return RunRecord(task.run_id, "failed", reason, {}, float("nan"))

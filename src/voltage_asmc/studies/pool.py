@@ -16,10 +16,14 @@ import os
 import threading
 import time
 from collections import deque
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, wait
+from typing import Any
 
-from .engine import RunRecord, Task, one_line, run_one
+#: one run in a worker: task -> record (module level, so that workers import it)
+Run = Callable[[Any], Any]
+#: the record of a task whose worker died twice: (task, reason) -> record
+Failed = Callable[[Any, str], Any]
 
 _WATCHDOG: threading.Thread | None = None
 
@@ -39,10 +43,10 @@ def _exit_with_parent(parent_pid: int) -> None:
     _WATCHDOG.start()
 
 
-def pool_run(task: Task, parent_pid: int) -> RunRecord:
-    """One task in a worker process (see :func:`voltage_asmc.studies.engine.run_one`)."""
+def pool_run(run: Run, task: Any, parent_pid: int) -> Any:
+    """``run(task)`` in a worker process that exits with its parent."""
     _exit_with_parent(parent_pid)
-    return run_one(task)
+    return run(task)
 
 
 def _executor(workers: int):
@@ -62,40 +66,39 @@ def _died(exc: BaseException) -> bool:
     return isinstance(exc, BrokenProcessPool)
 
 
-def _alone(task: Task) -> RunRecord:
+def _alone(run: Run, task: Any, failed: Failed) -> Any:
     """Run a task whose worker died once again, alone in a fresh process; a second
     death is its own: the run is recorded as failed with the reason."""
     from joblib.externals.loky import ProcessPoolExecutor
 
     try:
         with ProcessPoolExecutor(max_workers=1) as alone:
-            return alone.submit(pool_run, task, os.getpid()).result()
+            return alone.submit(pool_run, run, task, os.getpid()).result()
     except Exception as exc:
         if not _died(exc):
             raise
-        return RunRecord(
-            task.run_id,
-            "failed",
+        reason = " ".join(str(exc).split())
+        return failed(
+            task,
             f"its worker process died during the run (killed, e.g. out of memory, or crashed): "
-            f"{one_line(exc)}",
-            {},
-            float("nan"),
+            f"{reason}",
         )
 
 
-def processes(tasks: list[Task], jobs: int) -> Iterator[RunRecord]:
-    """Run ``tasks`` on ``jobs`` worker processes; yield each record as its run ends.
+def processes(tasks: list, jobs: int, run: Run, failed: Failed) -> Iterator[Any]:
+    """``run(task)`` for each task on ``jobs`` worker processes; yield each record as
+    its run ends (``failed(task, reason)`` for a task whose worker died twice).
 
     At most ``jobs`` runs are in flight; when a worker dies, the runs in flight are run
     again one by one (:func:`_alone`), and the others go on on a fresh pool.
     """
     pending = deque(tasks)
-    running: dict[Future, Task] = {}
+    running: dict[Future, Any] = {}
     while pending or running:
         executor = _executor(jobs)
         while pending and len(running) < jobs:
             task = pending.popleft()
-            running[executor.submit(pool_run, task, os.getpid())] = task
+            running[executor.submit(pool_run, run, task, os.getpid())] = task
         finished, _ = wait(list(running), return_when=FIRST_COMPLETED)
         suspects = []
         for future in finished:
@@ -116,4 +119,4 @@ def processes(tasks: list[Task], jobs: int) -> Iterator[RunRecord]:
                     future.cancel()
                     suspects.append(task)
             for task in sorted(suspects, key=lambda t: t.run_id):
-                yield _alone(task)
+                yield _alone(run, task, failed)
