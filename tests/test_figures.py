@@ -1,4 +1,4 @@
-"""Figures of one run and overlays of several: files, axes, labelled lines and data."""
+"""Figures of one run: files, axes, labelled lines, the data and what each view shows."""
 
 from __future__ import annotations
 
@@ -11,11 +11,8 @@ import voltage_asmc as va
 from voltage_asmc.controllers import Controller, ControllerParams, register
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.figures import (
-    compare_figures,
     controller_states,
     decimate,
-    disturbance_window,
-    overlay_figures,
     result_figures,
     save_figures,
     write_figures,
@@ -24,20 +21,45 @@ from voltage_asmc.results.figures import (
 ROOT = Path(__file__).resolve().parents[1]
 # 1.5 s of the paper's SCARA with the disturbance pulse moved into the run.
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
+# 3.5 s with a steady window (t >= 1 s) that holds the pulse (2 s to 2.5 s) and quiet time.
+STEADY = [
+    "simulation.duration=3.5",
+    "disturbance.start=2",
+    "disturbance.width=0.5",
+    "metrics.steady_after=1",
+]
 MAGIC = {"png": b"\x89PNG", "svg": b"<?xml", "pdf": b"%PDF"}
 
 
-def _labelled(ax) -> list[str]:
+def labelled(ax) -> list[str]:
     return [ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")]
 
 
-def _legend_texts(fig) -> list[str]:
+def legend_texts(fig) -> list[str]:
     return [t.get_text() for leg in fig.legends for t in leg.get_texts()]
 
 
-def _tags(fig) -> list[str]:
-    """The joint names shown as (handle-less) legend titles of the axes."""
-    return [ax.get_legend().get_title().get_text() for ax in fig.axes if ax.get_legend()]
+def legend_title(fig) -> str:
+    (leg,) = fig.legends
+    return leg.get_title().get_text()
+
+
+def caption(fig) -> str:
+    return fig._supxlabel.get_text() if fig._supxlabel is not None else ""
+
+
+def dash_pattern(line) -> tuple:
+    """The dash pattern of a line at unit width: (offset, on/off lengths or None)."""
+    return line._unscaled_dash_pattern
+
+
+def rendered(fig):
+    """(renderer) of ``fig`` drawn on an Agg canvas."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return canvas.get_renderer()
 
 
 #: the figures of one ASMC run, in the order result_figures returns them
@@ -58,65 +80,169 @@ def scara():
 
 
 @pytest.fixture(scope="module")
-def scara_slow():
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", [*SHORT, "controller.lambda=5"]))
+def steady():
+    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", STEADY))
+
+
+@pytest.fixture(scope="module")
+def steady_figs(steady):
+    return result_figures(steady)
 
 
 # ------------------------------------------------------------------ one run
 
 
-def test_asmc_run_has_the_papers_figures(scara):
-    figs = result_figures(scara)
+def test_asmc_run_has_the_papers_figures(steady, steady_figs):
+    figs = steady_figs
     assert list(figs) == ASMC_FIGURES
-    joints = scara.joint_names  # joint1, joint2 revolute [rad]; joint3 prismatic [m]
+    joints = steady.joint_names  # joint1, joint2 revolute [rad]; joint3 prismatic [m]
 
-    # Fig. 2: one axis per unit, lines labelled with the joints.
+    # Fig. 2: one axis per unit, lines labelled with the joints, one legend above.
     ref = figs["reference"].axes
-    assert [_labelled(ax) for ax in ref] == [joints[:2], joints[2:]]
+    assert [labelled(ax) for ax in ref] == [joints[:2], joints[2:]]
     assert [ax.get_ylabel() for ax in ref] == ["$q_d$ [rad]", "$q_d$ [m]"]
     assert ref[-1].get_xlabel() == "t [s]"
-    np.testing.assert_allclose(ref[1].get_lines()[0].get_ydata(), scara["q_d"][:, 2])
+    np.testing.assert_allclose(ref[1].get_lines()[0].get_ydata(), steady["q_d"][:, 2])
+    assert legend_texts(figs["reference"]) == joints
 
     # Fig. 3
     (dist,) = figs["disturbance"].axes
-    assert _labelled(dist) == joints and dist.get_ylabel() == "$d$ [V]"
+    assert labelled(dist) == joints and dist.get_ylabel() == "$d$ [V]"
     np.testing.assert_allclose(dist.get_lines()[0].get_ydata().max(), 2.0)
 
-    # Figs. 4, 7, 9: e = q_d - q, eq. (8)
-    err = figs["errors"].axes
-    assert [_labelled(ax) for ax in err] == [joints[:2], joints[2:]]
-    assert "[rad]" in err[0].get_ylabel() and "[m]" in err[1].get_ylabel()
-    e = scara["q_d"] - scara["q"]
-    np.testing.assert_allclose(err[0].get_lines()[1].get_ydata(), e[:, 1])
-    assert e[0, 1] == pytest.approx(-0.05)  # q(0) = 0.05 rad, q_d(0) = 0
-
-    # Figs. 5, 8, 10: one axis per joint, U, U_cmd and the +-U_max band.
-    volt = figs["voltages"]
-    assert len(volt.axes) == 3
-    for ax in volt.axes:
-        assert _labelled(ax) == ["$U$ applied", "$U_{cmd}$ commanded", r"$\pm U_{max}$"]
-        assert ax.get_ylabel() == "$U$ [V]"
-        band = [ln.get_ydata()[0] for ln in ax.get_lines()[2:]]
-        assert sorted(band) == [-40.0, 40.0]
-    assert _tags(volt) == joints
-    assert _legend_texts(volt) == ["$U$ applied", "$U_{cmd}$ commanded", r"$\pm U_{max}$"]
-    np.testing.assert_allclose(volt.axes[2].get_lines()[1].get_ydata(), scara["U_cmd"][:, 2])
-
-    # Fig. 6: m + 1 = 5 Legendre coefficients per joint.
+    # Fig. 6: m + 1 = 5 Legendre coefficients per joint, the joint as the axis title.
     leg = figs["legendre"]
-    assert len(leg.axes) == 3 and _tags(leg) == joints
+    assert [ax.get_title("left") for ax in leg.axes] == joints
     for i, ax in enumerate(leg.axes):
-        assert _labelled(ax) == [rf"$\hat p_{{{k}}}$" for k in range(5)]
-        np.testing.assert_allclose(ax.get_lines()[4].get_ydata(), scara["P_hat"][:, 4, i])
+        assert labelled(ax) == [rf"$\hat p_{{{k}}}$" for k in range(5)]
+        np.testing.assert_allclose(ax.get_lines()[4].get_ydata(), steady["P_hat"][:, 4, i])
 
     est = figs["estimator"].axes
     assert [ax.get_ylabel() for ax in est] == [r"$\hat\varepsilon$ [V]", r"$\hat\rho$ [V]"]
-    assert all(_labelled(ax) == joints for ax in est)
+    assert all(labelled(ax) == joints for ax in est)
     # eq. (29): rho_hat never decreases
     assert np.all(np.diff(est[1].get_lines()[0].get_ydata()) >= 0)
 
     states = figs["states"].axes  # what asmc logs besides P_hat, eps_hat, rho_hat
     assert [ax.get_ylabel() for ax in states] == [r"$s$ [rad/s, m/s]", r"$\hat Y$ [V]"]
+
+
+def test_titles_are_human(steady_figs):
+    assert legend_title(steady_figs["errors"]) == "Tracking errors, Proposed ASMC"
+    assert legend_title(steady_figs["voltages"]) == "Control voltages, Proposed ASMC"
+    assert legend_title(steady_figs["states"]) == "Controller states, Proposed ASMC"
+    for fig in steady_figs.values():
+        texts = [legend_title(fig), caption(fig)] + [ax.get_title("left") for ax in fig.axes]
+        assert not any("asmc" in t for t in texts)
+
+
+def test_errors_show_whole_run_steady_state_and_disturbance(steady, steady_figs):
+    fig = steady_figs["errors"]
+    e = steady["q_d"] - steady["q"]
+    axes = fig.axes  # (rad, m) per view
+    assert [ax.get_title("left") for ax in axes[::2]] == [
+        "Whole run",
+        "Steady state, t \u2265 1 s",
+        "Disturbance, 1.75 s to 3 s",
+    ]
+    assert [ax.get_ylabel() for ax in axes] == ["$e$ [rad]", "$e$ [m]"] * 3
+    np.testing.assert_allclose(axes[0].get_lines()[1].get_ydata(), e[:, 1])
+    assert e[0, 1] == pytest.approx(-0.05)  # q(0) = 0.05 rad, q_d(0) = 0
+    # the sign convention of eq. (8) is stated
+    assert "$e = q_d - q$" in caption(fig) and "$q$ is below $q_d$" in caption(fig)
+
+    # The zoom is scaled by the disturbance response, max|e| for t >= steady_after
+    # (max_abs_error_steady); the steady view by the errors outside the zoom window.
+    peak = np.array(steady.metrics["max_abs_error_steady"])
+    t = steady.t
+    quiet = (t >= 1.0) & ((t < 1.75) | (t > 3.0))
+    quiet_peak = np.abs(e[quiet]).max(axis=0)
+    whole, steady_rad, steady_m, zoom_rad, zoom_m = axes[0], *axes[2:]
+    for ax, scale, joints in [
+        (steady_rad, quiet_peak, [0, 1]),
+        (steady_m, quiet_peak, [2]),
+        (zoom_rad, peak, [0, 1]),
+        (zoom_m, peak, [2]),
+    ]:
+        lo, hi = ax.get_ylim()
+        ratio = (hi - lo) / scale[joints].max()
+        assert 1 < ratio < 20, (ax.get_title("left"), ratio)
+    # the whole run is scaled by the transient: far larger than the steady error
+    lo, hi = whole.get_ylim()
+    assert (hi - lo) / peak[:2].max() > 20
+    assert steady_rad.get_xlim() == pytest.approx((1.0, 3.5))
+    assert zoom_rad.get_xlim() == pytest.approx((1.75, 3.0))
+    # the steady scale leaves the disturbance response out (shown in the zoom)
+    assert np.diff(steady_rad.get_ylim()) < np.diff(zoom_rad.get_ylim())
+
+
+def test_voltage_axes_follow_the_signals(steady, steady_figs):
+    fig = steady_figs["voltages"]
+    assert len(fig.axes) == 3 and [ax.get_title("left") for ax in fig.axes] == steady.joint_names
+    for i, ax in enumerate(fig.axes):
+        largest = np.abs(steady["U"][:, i]).max()
+        assert max(abs(v) for v in ax.get_ylim()) < 3 * largest
+        assert ax.get_ylabel() == "$U$ [V]"
+        # U_cmd = U and |U| << U_max = 40 V: one line, no limits drawn
+        (line,) = ax.get_lines()
+        np.testing.assert_allclose(line.get_ydata(), steady["U"][:, i])
+    assert legend_texts(fig) == ["$U$ applied"]
+    assert "no saturation" in caption(fig) and "40 V is not drawn" in caption(fig)
+
+
+def test_saturated_voltages_show_the_command_where_it_differs():
+    sat = va.simulate(va.load_config(ROOT / "configs/scara.yaml", [*SHORT, "motors.U_max=6"]))
+    assert np.any(sat["U_cmd"] != sat["U"])
+    fig = result_figures(sat)["voltages"]
+    assert legend_texts(fig) == ["$U$ applied", r"$U_{cmd}$ where $\neq U$", r"$\pm U_{max}$"]
+    for i, ax in enumerate(fig.axes):
+        applied, commanded, *limits = ax.get_lines()
+        assert sorted(ln.get_ydata()[0] for ln in limits) == [-6.0, 6.0]
+        cmd = commanded.get_ydata()
+        differs = sat["U_cmd"][:, i] != sat["U"][:, i]
+        assert np.all(np.isnan(cmd[~differs])) and np.all(np.isfinite(cmd[differs]))
+        np.testing.assert_allclose(cmd[differs], sat["U_cmd"][differs, i])
+        largest = np.abs(sat["U"][:, i]).max()
+        assert largest == pytest.approx(6.0)
+        assert max(abs(v) for v in ax.get_ylim()) < 3 * largest
+
+
+def test_each_joint_has_its_own_line_style(steady_figs):
+    """Colour, dash pattern and marker differ between the lines of every axis, and
+    the markers of two lines never start at the same place (identical curves stay
+    visible)."""
+    checked = 0
+    for fig in steady_figs.values():
+        for ax in fig.axes:
+            lines = [ln for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+            if len(lines) < 2:
+                continue
+            for key in (
+                lambda ln: ln.get_color(),
+                dash_pattern,
+                lambda ln: ln.get_marker(),
+                lambda ln: ln.get_markevery(),
+            ):
+                values = [key(ln) for ln in lines]
+                assert len(set(map(str, values))) == len(lines), (ax.get_title("left"), values)
+            checked += 1
+    assert checked >= 8
+
+
+def test_legends_lie_outside_the_data_and_inside_the_figure(steady_figs):
+    for name, fig in steady_figs.items():
+        renderer = rendered(fig)
+        assert all(ax.get_legend() is None for ax in fig.axes), name
+        figure_box = fig.bbox
+        for leg in fig.legends:
+            box = leg.get_window_extent(renderer)
+            assert box.x0 >= figure_box.x0 - 1 and box.x1 <= figure_box.x1 + 1, name
+            assert box.y0 >= figure_box.y0 - 1 and box.y1 <= figure_box.y1 + 1, name
+            for ax in fig.axes:
+                assert not box.overlaps(ax.get_window_extent(renderer)), (
+                    name,
+                    ax.get_title("left"),
+                )
 
 
 def test_write_figures_writes_every_file(scara, tmp_path):
@@ -127,6 +253,13 @@ def test_write_figures_writes_every_file(scara, tmp_path):
     for path in paths.values():
         assert path.read_bytes().startswith(MAGIC["png"])
         assert path.stat().st_size > 5000
+
+
+def test_short_run_without_steady_window_has_whole_run_and_zoom(scara):
+    """steady_after = 5 s lies beyond a 1.5 s run: no steady view."""
+    fig = result_figures(scara)["errors"]
+    titles = [ax.get_title("left") for ax in fig.axes if ax.get_title("left")]
+    assert titles == ["Whole run", "Disturbance, 0.25 s to 1.5 s"]
 
 
 @pytest.mark.parametrize("fmt", ["svg", "pdf"])
@@ -149,6 +282,15 @@ def test_decimation_keeps_the_envelope():
     td, yd = decimate(t, y, 4000)
     assert len(td) <= 4000 and np.all(np.diff(td) > 0)
     assert yd.max() == y.max() and yd.min() == y.min()
+
+
+def test_decimation_keeps_gaps():
+    t = np.linspace(0, 1, 100_001)
+    y = np.where((t > 0.3) & (t < 0.6), np.nan, np.sin(t))
+    td, yd = decimate(t, y, 4000)
+    assert len(td) <= 4100
+    assert np.isnan(yd[(td > 0.3) & (td < 0.6)]).all()
+    assert np.isfinite(yd[(td < 0.3) | (td > 0.6)]).all()
 
 
 # ------------------------------------------------------------------ another controller
@@ -191,76 +333,20 @@ def test_other_controller_gets_its_own_states():
         ["simulation.duration=0.3", "controller={type: test_pi_figures}"],
     )
     result = va.simulate(cfg)
+    assert _PIForFigures.title == "test_pi_figures"  # no title: the name
     assert controller_states(result) == ["integral", "gains"]
     figs = result_figures(result)
     assert list(figs) == ["reference", "disturbance", "errors", "voltages", "states", "state_gains"]
     (ax,) = figs["states"].axes
     assert ax.get_ylabel() == "integral [rad s, m s]"
-    assert _labelled(ax) == result.joint_names
+    assert labelled(ax) == result.joint_names
     gains = figs["state_gains"]
-    assert len(gains.axes) == 3 and _tags(gains) == result.joint_names
-    assert _labelled(gains.axes[0]) == ["gains[0]", "gains[1]"]
+    assert (
+        len(gains.axes) == 3 and [ax.get_title("left") for ax in gains.axes] == result.joint_names
+    )
+    assert labelled(gains.axes[0]) == ["gains[0]", "gains[1]"]
     np.testing.assert_allclose(gains.axes[0].get_lines()[0].get_ydata(), 1.0)
-
-
-# ------------------------------------------------------------------ several runs
-
-
-def test_overlays_share_axes(scara, scara_slow):
-    results = {"asmc": scara, "asmc lambda=5": scara_slow}
-    figs = overlay_figures(results)
-    assert list(figs) == ["compare_errors", "compare_voltages", "compare_disturbance"]
-    joints = scara.joint_names
-
-    errors = figs["compare_errors"]
-    assert len(errors.axes) == 3 and _tags(errors) == joints
-    assert all(_labelled(ax) == list(results) for ax in errors.axes)
-    assert [ax.get_ylabel() for ax in errors.axes] == ["$e$ [rad]", "$e$ [rad]", "$e$ [m]"]
-    np.testing.assert_allclose(
-        errors.axes[2].get_lines()[1].get_ydata(), (scara_slow["q_d"] - scara_slow["q"])[:, 2]
-    )
-    assert _legend_texts(errors) == list(results)
-
-    volts = figs["compare_voltages"]
-    assert len(volts.axes) == 3
-    assert all(_labelled(ax) == [*results, r"$\pm U_{max}$"] for ax in volts.axes)
-
-    zoom = figs["compare_disturbance"]
-    assert len(zoom.axes) == 6  # (e, U) per joint
-    t0, t1 = zoom.axes[0].get_xlim()
-    assert t0 < 0.5 and 1.0 < t1 <= 1.5  # the pulse is on for 0.5 <= t < 1.0
-    for ax in zoom.axes:
-        assert _labelled(ax) == list(results)
-        assert ax.get_lines()[0].get_xdata().min() >= t0 - 1e-12
-
-
-def test_disturbance_window_brackets_the_pulse(scara):
-    t0, t1 = disturbance_window(scara)
-    assert (t0, t1) == pytest.approx((0.25, 1.5))  # pulse 0.5 <= t < 1.0, pad 0.25
-
-
-def test_no_disturbance_no_zoom():
-    quiet = va.simulate(
-        va.load_config(ROOT / "configs/scara.yaml", ["simulation.duration=0.3", "disturbance=none"])
-    )
-    assert disturbance_window(quiet) is None
-    assert list(overlay_figures({"a": quiet, "b": quiet})) == ["compare_errors", "compare_voltages"]
-
-
-def test_compare_figures_writes_files(scara, scara_slow, tmp_path):
-    paths = compare_figures({"asmc": scara, "asmc lambda=5": scara_slow}, tmp_path / "figs", "svg")
-    assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == [
-        "compare_disturbance.svg",
-        "compare_errors.svg",
-        "compare_voltages.svg",
-    ]
-    assert all(p.stat().st_size > 5000 for p in paths.values())
-
-
-def test_compare_refuses_different_robots(scara):
-    ur5 = va.simulate(va.load_config(ROOT / "configs/ur5.yaml", ["simulation.duration=0.05"]))
-    with pytest.raises(ValueError, match="joints"):
-        overlay_figures({"scara": scara, "ur5": ur5})
+    assert legend_title(gains) == "test_pi_figures: gains"
 
 
 # ------------------------------------------------------------------ simulate writes them

@@ -48,6 +48,7 @@ class ASMC(Controller):
     """Legendre-estimator adaptive sliding-mode controller, eq. (12)."""
 
     name = "asmc"
+    title = "Proposed ASMC"
     Params = ASMCParams
     logged = {
         "s": "{q}/s",

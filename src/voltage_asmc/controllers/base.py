@@ -73,11 +73,18 @@ class Controller(ABC):
     """Base class. Subclasses set ``name``, ``Params`` and ``logged``."""
 
     name: ClassVar[str]
+    #: human name for figures and reports (default: ``name``)
+    title: ClassVar[str]
     Params: ClassVar[type[ControllerParams]]
     logged: ClassVar[dict[str, str]] = {}
     #: True if :meth:`compute` needs the acceleration signal ``q_ddot``; a
     #: controller may set it per instance (e.g. from its params)
     needs_acceleration: bool = False
+
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        if "title" not in cls.__dict__ and "name" in cls.__dict__:
+            cls.title = cls.name
 
     def __init__(self, params: ControllerParams, ctx: ControllerContext, file=None):
         self.params = params

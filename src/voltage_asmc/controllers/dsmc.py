@@ -63,6 +63,7 @@ class DSMC(Controller):
     """Dynamic SMC, eqs. (33)-(34) with erratum 4: U_DSMC is the integral of U_dot."""
 
     name = "dsmc"
+    title = "Dynamic SMC, eqs. (33)-(34)"
     Params = DSMCParams
     logged = {
         "sigma1": "{q}/s",

@@ -33,6 +33,7 @@ class SMC(Controller):
     """Conventional SMC, eq. (32): U = q_ddot_d + lambda e_dot + Gamma sign(s)."""
 
     name = "smc"
+    title = "Conventional SMC, eq. (32)"
     Params = SMCParams
     logged = {"s": "{q}/s"}
 
