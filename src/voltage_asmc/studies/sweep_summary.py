@@ -1,5 +1,5 @@
 """The summary of a sweep: ``summary.md`` (median and worst per group) and
-``summary.png`` (box plots), from the rows of ``sweep.csv``.
+``summary.png`` (points, and box plots for large groups), from the rows of ``sweep.csv``.
 
 A group is one controller at one value of the other grid keys; random keys
 vary inside a group. Every metric of :data:`voltage_asmc.results.metrics.METRICS` is
@@ -139,76 +139,160 @@ def markdown(
     return "\n".join(lines) + "\n"
 
 
-def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str], units):
-    """Box plots of the metric per grid value (x) and controller (colour), one panel per joint.
+#: A group gets a box plot from this many ok runs on; fewer are drawn as points only.
+BOX_MIN_SAMPLES = 8
 
-    Drawn on a bare Agg :class:`~matplotlib.figure.Figure`: no pyplot, so the
-    caller's backend and open figures are left alone."""
-    import matplotlib
+#: Units [..] of config keys that sweeps vary (the x axis of the summary).
+KEY_UNITS = {
+    "disturbance.amplitude": "V",
+    "disturbance.offset": "V",
+    "disturbance.start": "s",
+    "disturbance.width": "s",
+    "disturbance.period": "s",
+    "disturbance.frequency": "Hz",
+    "disturbance.phase": "rad",
+    "trajectory.amplitude": "rad | m",
+    "trajectory.offset": "rad | m",
+    "trajectory.period": "s",
+    "motors.R": "ohm",
+    "motors.L": "H",
+    "motors.Km": "N m/A",
+    "motors.Jm": "kg m^2",
+    "motors.Bm": "N m s/rad",
+    "motors.r": "-",
+    "motors.U_max": "V",
+    "plant.mass_scale": "-",
+    "simulation.control_period": "s",
+    "simulation.step": "s",
+    "simulation.input_delay": "s",
+    "metrics.steady_after": "s",
+    "initial.q": "rad | m",
+    "initial.q_dot": "rad/s | m/s",
+    "controller.lambda": "1/s",
+}
+
+
+def key_label(key: str) -> str:
+    """A swept key with its unit, e.g. ``disturbance.amplitude [V]``."""
+    unit = KEY_UNITS.get(key)
+    return f"{key} [{unit}]" if unit else key
+
+
+def summary_figure(stats: list[GroupStats], metric: str, joints: list[str], units):
+    """The metric per grid value (x) and controller (colour and marker), one panel
+    per joint: every ok run as a point, and a box plot for groups with at least
+    :data:`BOX_MIN_SAMPLES` runs (a box of one or two samples is a flat line)."""
     from matplotlib.figure import Figure
-    from matplotlib.patches import Patch
+    from matplotlib.lines import Line2D
 
-    labels = list(dict.fromkeys(", ".join(g.values.values()) or "all runs" for g in stats))
-    keys = ", ".join(stats[0].values) if stats else ""
+    from ..results.figures import controller_title
+    from ..results.figures.style import WIDTH, look, style
+
+    labels = list(dict.fromkeys(_value_label(g) for g in stats))
     controllers = list(dict.fromkeys(g.controller for g in stats))
-    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
-    width = 0.8 / len(controllers) if controllers else 0.8
-    fig = Figure(
-        figsize=(max(5.0, 0.55 * len(labels) * max(1, len(controllers)) + 2.0), 2.4 * len(joints))
-    )
-    axes = fig.subplots(len(joints), 1, sharex=True, squeeze=False)
+    keys = list(stats[0].values) if stats else []
+    width = 0.8 / max(1, len(controllers))
     values = np.concatenate([g.samples.ravel() for g in stats]) if stats else np.array([])
     values = values[np.isfinite(values)]
     # error metrics of a robustness sweep often span decades
     log = values.size > 0 and values.min() > 0 and values.max() / values.min() > 100
-    for j, ax in enumerate(axes[:, 0]):
-        for g in stats:
-            c = controllers.index(g.controller)
-            x = labels.index(", ".join(g.values.values()) or "all runs")
-            x += (c - (len(controllers) - 1) / 2) * width
-            if not len(g.samples):  # every run of the group failed
-                ax.text(
-                    x,
-                    0.04,
-                    "failed",
-                    transform=ax.get_xaxis_transform(),
-                    ha="center",
-                    fontsize=7,
-                    color=colours[c % len(colours)],
-                    rotation=90,
-                )
-                continue
-            column = g.samples[:, j]
-            box = ax.boxplot(
-                column[np.isfinite(column)],
-                positions=[x],
-                widths=width * 0.85,
-                patch_artist=True,
-                manage_ticks=False,
-                medianprops={"color": "black"},
-            )
-            for patch in box["boxes"]:
-                patch.set_facecolor(colours[c % len(colours)])
-                patch.set_alpha(0.6)
-            # the runs themselves, so that a narrow box still shows its controller
-            ax.plot(np.full(column.shape, x), column, ".", ms=3, color=colours[c % len(colours)])
-        ax.set_ylabel(f"{joints[j]}\n[{METRICS[metric][0].format(q=units[j])}]")
-        if log:
-            ax.set_yscale("log")
-        ax.grid(True, axis="y", alpha=0.3)
-    bottom = axes[-1, 0]
-    bottom.set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 6 else 0)
-    bottom.set_xlabel(keys or "all runs")
-    handles = [
-        Patch(facecolor=colours[i % len(colours)], alpha=0.6) for i in range(len(controllers))
-    ]
-    axes[0, 0].legend(handles, controllers, title="controller", fontsize=8, loc="best")
-    axes[0, 0].set_title(f"{metric} of the ok runs")
-    fig.tight_layout()
+    unit_of = [METRICS[metric][0].format(q=u) for u in units]
+    with style():
+        fig = Figure(
+            figsize=(
+                max(WIDTH, 0.35 * len(labels) * len(controllers) + 1.2),
+                0.9 + 1.5 * len(joints),
+            ),
+            layout="constrained",
+        )
+        axes = fig.subplots(len(joints), 1, sharex=True, squeeze=False)[:, 0]
+        for j, ax in enumerate(axes):
+            for g in stats:
+                c = controllers.index(g.controller)
+                x = labels.index(_value_label(g)) + (c - (len(controllers) - 1) / 2) * width
+                _group(ax, x, width, g, j, look(c, len(controllers)))
+            ax.set_ylabel(f"{joints[j]} [{unit_of[j]}]")
+            if log:
+                ax.set_yscale("log")
+            ax.grid(False, axis="x")
+        axes[-1].set_xticks(range(len(labels)), labels, rotation=30 if len(labels) > 6 else 0)
+        axes[-1].set_xlabel(", ".join(key_label(k) for k in keys))
+        handles = [
+            Line2D([], [], ls="none", marker=look(c)["marker"], color=look(c)["color"])
+            for c in range(len(controllers))
+        ]
+        fig.legend(
+            handles,
+            [controller_title(c) for c in controllers],
+            loc="outside upper center",
+            ncols=min(len(controllers), 2),
+            title=f"{metric}: {METRICS[metric][1]}",
+        )
+    return fig
+
+
+def _value_label(g: GroupStats) -> str:
+    """The tick of a group: its grid values (the keys are in the axis label)."""
+    return ", ".join(g.values.values()) or "all runs"
+
+
+def _group(ax, x: float, width: float, g: GroupStats, j: int, looks: dict) -> None:
+    """One group of one joint at x: points, a median tick, a box if there are enough."""
+    if not len(g.samples):  # every run of the group failed
+        ax.text(
+            x,
+            0.04,
+            "failed",
+            transform=ax.get_xaxis_transform(),
+            ha="center",
+            fontsize=6,
+            color=looks["color"],
+            rotation=90,
+        )
+        return
+    column = g.samples[:, j]
+    column = column[np.isfinite(column)]
+    many = len(column) >= BOX_MIN_SAMPLES
+    if many:
+        box = ax.boxplot(
+            column,
+            positions=[x],
+            widths=width * 0.8,
+            patch_artist=True,
+            manage_ticks=False,
+            showfliers=False,
+            medianprops={"color": "black"},
+            zorder=2.0,
+        )
+        for patch in box["boxes"]:
+            patch.set_facecolor(looks["color"])
+            patch.set_alpha(0.3)
+    elif len(column) > 1:  # the median as a short bar across the points
+        ax.hlines(np.median(column), x - 0.3 * width, x + 0.3 * width, color="black", lw=0.8)
+    # deterministic spread, so that equal values stay countable
+    spread = np.linspace(-0.25, 0.25, len(column)) * width if len(column) > 1 else [0.0]
+    ax.plot(
+        x + np.asarray(spread),
+        column,
+        ls="none",
+        marker=looks["marker"],
+        ms=2.0 if many else 3.5,
+        color=looks["color"],
+        alpha=0.35 if many else 1.0,
+        zorder=1.5,
+    )
+
+
+def boxplot(path: Path, stats: list[GroupStats], metric: str, joints: list[str], units):
+    """Write :func:`summary_figure` to ``path`` (PNG, atomically).
+
+    Drawn on a bare Agg :class:`~matplotlib.figure.Figure`: no pyplot, so the
+    caller's backend and open figures are left alone."""
+    fig = summary_figure(stats, metric, joints, units)
     fd, tmp = tempfile.mkstemp(prefix=".summary.", suffix=".png", dir=path.parent)
     os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110, format="png")
+        fig.savefig(tmp, dpi=150, format="png")
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
