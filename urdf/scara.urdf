@@ -12,7 +12,8 @@
   Link 3 is point-like (1e-6 kg m^2).
   Only izz of links 1-2 and the masses enter the dynamics of this arm (all joint
   axes are parallel to z), see tests/test_robot.py for the analytic model.
-  Visual geometry only: it has no mass and does not enter the dynamics.
+  Visual geometry only: it has no mass and does not enter the dynamics. The quill's
+  visual is as long as the stroke of joint3, so it stays attached to link 2.
 -->
 <robot name="scara">
   <material name="base_grey"><color rgba="0.35 0.37 0.40 1.0"/></material>
@@ -104,9 +105,11 @@
       <mass value="0.263"/>
       <inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/>
     </inertial>
+    <!-- the quill: a rod from the tool (z = -0.17) up to z = 1.47, so that it runs
+         through link 2's end hub over the whole stroke of joint3 (-0.20 m to 1.40 m) -->
     <visual>
-      <origin xyz="0 0 0.05" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.015" length="0.40"/></geometry>
+      <origin xyz="0 0 0.65" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.015" length="1.64"/></geometry>
       <material name="quill_steel"/>
     </visual>
     <visual>

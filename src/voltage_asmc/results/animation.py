@@ -6,26 +6,24 @@ along the simulated q(t) at real speed; the reference is drawn as the
 end-effector path of q_d (orange line) beside the path of q (blue line),
 with a translucent orange sphere at the reference end-effector position
 moving along q_d(t). Meshcat's own controls (play, pause, reset, time
-scrubber) drive the animation.
+scrubber; collapsed at first) drive the animation.
 
-No server and no subprocess: :class:`HtmlWindow` stands in for meshcat's
-``ViewerWindow`` (``Visualizer(window=...)``), packs each command with
-umsgpack in the order it is sent, and writes one HTML file holding the
-viewer code (meshcat's ``main.min.js``) and the gzip-compressed command
-stream. The page replays the commands synchronously in order, the
-animation last (meshcat's stock ``static_html`` replays them as racing
-asynchronous fetches, which can show a link in its old pose). The file
-makes no network request when opened.
+The camera frames the region the robot sweeps over the whole run from an
+elevated three-quarter view (:mod:`.camera`); a floor grid lies at the
+height of the base's lowest visual. Meshes meshcat's viewer cannot parse
+are normalised first (:mod:`.meshes`); one that cannot be read either is a
+:class:`RobotError` (exit code 2), not a page that fails when opened.
+
+No server and no subprocess: the commands are recorded by
+:class:`~.viewer_page.HtmlWindow` and written into one HTML file that makes
+no network request when opened.
 """
 
 from __future__ import annotations
 
-import base64
-import gzip
 import json
 import math
 import os
-import struct
 import tempfile
 import warnings
 from dataclasses import dataclass
@@ -35,115 +33,29 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import ConfigError, RobotError
-from .result import Result
 from ..model.robot import Robot
+from .camera import camera_pose, floor_grid
+from .figures.labels import controller_title
+from .meshes import mesh_object
+from .result import Result
+from .viewer_page import HtmlWindow
 
-#: meshcat's default perspective camera field of view [deg] (three.js PerspectiveCamera)
-_FOV_DEG = 75.0
+__all__ = [
+    "Frames",
+    "HtmlWindow",
+    "animation_html",
+    "build_scene",
+    "camera_pose",
+    "end_effector_frame",
+    "robot_of",
+    "subsample",
+    "visual_model",
+    "write_animation",
+]
+
 ROOT = "robot"  # scene node of the robot's visuals: /meshcat/robot/visuals/<geometry>
 REFERENCE = "reference"  # scene node of the reference marker and the two paths
-
-
-class HtmlWindow:
-    """A meshcat 'window' that records commands instead of talking to a server.
-
-    ``meshcat.Visualizer(window=HtmlWindow())`` accepts it (meshcat only calls
-    ``send`` and, for export, ``get_scene``); Pinocchio's MeshcatVisualizer
-    only calls ``window.send``.
-    """
-
-    def __init__(self) -> None:
-        self.commands: list[bytes] = []
-
-    def send(self, command) -> None:
-        import umsgpack
-
-        self.commands.append(umsgpack.packb(command.lower()))
-
-    def get_scene(self, title: str = "voltage-asmc", setup_js: str = "", caption: str = "") -> str:
-        """The HTML page: viewer code, then the commands replayed in order."""
-        return _page(self.commands, title, setup_js, caption)
-
-
-def _viewer_js() -> str:
-    import meshcat
-
-    path = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
-    return path.read_text(encoding="utf-8")
-
-
-def _page(commands: list[bytes], title: str, setup_js: str, caption: str) -> str:
-    stream = b"".join(struct.pack(">I", len(c)) + c for c in commands)
-    payload = base64.b64encode(gzip.compress(stream, compresslevel=9, mtime=0)).decode("ascii")
-    viewer = _viewer_js()
-    if "</script" in viewer.lower():  # pragma: no cover - would break the inline <script>
-        raise RuntimeError("meshcat's main.min.js cannot be inlined (contains </script>)")
-    return _TEMPLATE.format(
-        title=_html_escape(title),
-        caption=_html_escape(caption),
-        viewer=viewer,
-        payload=payload,
-        setup=setup_js,
-    )
-
-
-def _html_escape(text: str) -> str:
-    out = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    return out.encode("ascii", "xmlcharrefreplace").decode("ascii")
-
-
-# The commands are gzip-compressed (DecompressionStream, built into current
-# browsers) because meshes are most of the file: a UR5 page shrinks ~3x.
-_TEMPLATE = """<!DOCTYPE html>
-<html>
-<head>
-<meta charset="utf-8">
-<title>{title}</title>
-<style>
-  body {{ margin: 0; }}
-  #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-  #caption {{ position: absolute; left: 8px; bottom: 8px; padding: 4px 8px;
-    font: 12px sans-serif; color: #fff; background: rgba(0, 0, 0, 0.45); border-radius: 4px; }}
-</style>
-</head>
-<body>
-<div id="meshcat-pane"></div>
-<div id="caption">{caption}</div>
-<script>
-{viewer}
-</script>
-<script id="scene-data" type="application/octet-stream">{payload}</script>
-<script>
-var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-window.voltageAsmc = {{ready: false, error: null}};
-(async function () {{
-  const text = document.getElementById("scene-data").textContent.trim();
-  const packed = Uint8Array.from(atob(text), (c) => c.charCodeAt(0));
-  const unzipped = new Blob([packed]).stream().pipeThrough(new DecompressionStream("gzip"));
-  const bytes = new Uint8Array(await new Response(unzipped).arrayBuffer());
-  const view = new DataView(bytes.buffer);
-  let offset = 0, count = 0;
-  while (offset < bytes.length) {{
-    const size = view.getUint32(offset);
-    offset += 4;
-    viewer.handle_command_bytearray(bytes.slice(offset, offset + size));
-    offset += size;
-    count += 1;
-  }}
-{setup}
-  viewer.gui.open();
-  viewer.set_dirty();
-  window.voltageAsmc.commands = count;
-  window.voltageAsmc.ready = true;
-}})().catch(function (err) {{
-  window.voltageAsmc.error = String(err);
-  document.getElementById("caption").textContent = "could not load the animation: " + err;
-  throw err;
-}});
-</script>
-</body>
-</html>
-"""
+FLOOR = "floor"  # scene node of the floor grid
 
 
 # ------------------------------------------------------------------ kinematics
@@ -203,34 +115,33 @@ def end_effector_frame(model: pin.Model) -> int:
     return best
 
 
-def camera_pose(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(target, position) in world coordinates [m] framing ``points`` (K, 3).
-
-    The target is the centre of the points' bounding box (with the base at
-    the origin); the camera looks from the front-right-above at the distance
-    at which a sphere around the box fills the field of view.
-    """
-    pts = np.vstack([points, np.zeros((1, 3))])
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    target = 0.5 * (lo + hi)
-    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.15) * 1.3
-    distance = radius / math.sin(math.radians(_FOV_DEG) / 2)
-    direction = np.array([1.0, 0.8, 0.55])
-    return target, target + distance * direction / np.linalg.norm(direction)
-
-
-# ------------------------------------------------------------------ the scene
+def _local_boxes(gmodel: pin.GeometryModel) -> list[np.ndarray]:
+    """The 8 corners [m] of each visual's bounding box in its own frame (coal's
+    AABB; a mesh's already includes its URDF scale)."""
+    boxes = []
+    for g in gmodel.geometryObjects:
+        g.geometry.computeLocalAABB()
+        lo, hi = np.array(g.geometry.aabb_local.min_), np.array(g.geometry.aabb_local.max_)
+        boxes.append(
+            np.array(
+                [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+            )
+        )
+    return boxes
 
 
-def _placements(robot: Robot, gmodel, gdata, data, q: np.ndarray) -> list[np.ndarray]:
+def _placements(robot: Robot, gmodel, gdata, data, q: np.ndarray, boxes):
+    """(transform of every visual node at q, with the mesh scale as Pinocchio's
+    MeshcatVisualizer applies it; world corners (8 G, 3) [m] of their boxes)."""
     pin.forwardKinematics(robot.model, data, robot.pin_q(q))
     pin.updateGeometryPlacements(robot.model, data, gmodel, gdata)
-    out = []
-    for g, M in zip(gmodel.geometryObjects, gdata.oMg, strict=True):
+    out, corners = [], []
+    for g, M, box in zip(gmodel.geometryObjects, gdata.oMg, boxes, strict=True):
         T = M.homogeneous.copy()
-        T[:3, :3] = T[:3, :3] @ np.diag(g.meshScale)  # as Pinocchio's MeshcatVisualizer
+        corners.append(box @ T[:3, :3].T + T[:3, 3])
+        T[:3, :3] = T[:3, :3] @ np.diag(g.meshScale)
         out.append(T)
-    return out
+    return out, np.vstack(corners)
 
 
 def _ee_positions(robot: Robot, data, fid: int, qs: np.ndarray) -> np.ndarray:
@@ -241,14 +152,82 @@ def _ee_positions(robot: Robot, data, fid: int, qs: np.ndarray) -> np.ndarray:
     return out
 
 
+def _load_robot(vis, robot: Robot, gmodel: pin.GeometryModel) -> list[str]:
+    """Send the robot's visuals (meshes normalised); return their scene node names."""
+    from pinocchio.visualize import MeshcatVisualizer
+
+    class _Normalising(MeshcatVisualizer):
+        def loadMeshFromFile(self, geometry_object):  # noqa: N802 - Pinocchio's name
+            obj = mesh_object(geometry_object)
+            return obj if obj is not None else super().loadMeshFromFile(geometry_object)
+
+    viz = _Normalising(robot.model, None, gmodel)
+    viz.initViewer(viewer=vis)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        viz.loadViewerModel(rootNodeName=ROOT)
+    failed = [str(w.message) for w in caught if "get_image" not in str(w.message)]
+    if failed:
+        raise RobotError(f"cannot draw the robot {robot.urdf}: {failed[0]}")
+    return [viz.getViewerNodeName(g, pin.GeometryType.VISUAL) for g in gmodel.geometryObjects]
+
+
+def _reference(vis, ee_q: np.ndarray, ee_d: np.ndarray) -> str:
+    """The two end-effector paths and the reference marker; return the marker's node."""
+    import meshcat.geometry as mg
+
+    size = max(float(np.ptp(np.vstack([ee_q, ee_d, np.zeros((1, 3))]), axis=0).max()), 0.1)
+    marker = f"{REFERENCE}/target"
+    for name, path, color in [("path_q_d", ee_d, 0xE69F00), ("path_q", ee_q, 0x0072B2)]:
+        vis[f"{REFERENCE}/{name}"].set_object(
+            mg.Line(mg.PointsGeometry(path.T.astype(np.float32)), mg.LineBasicMaterial(color=color))
+        )
+    vis[marker].set_object(
+        mg.Sphere(0.03 * size + 0.01),
+        mg.MeshPhongMaterial(color=0xE69F00, transparent=True, opacity=0.45),
+    )
+    return marker
+
+
+def _floor(vis, gmodel: pin.GeometryModel, corners: np.ndarray, swept: np.ndarray) -> float:
+    """A floor grid at the height of the base's lowest visual (0 without base visuals)."""
+    import meshcat.geometry as mg
+
+    base = [k for k, g in enumerate(gmodel.geometryObjects) if g.parentJoint == 0]
+    height = float(corners.reshape(-1, 8, 3)[base, :, 2].min()) if base else 0.0
+    segments = floor_grid(swept, height).T.astype(np.float32)
+    vis[FLOOR].set_object(
+        mg.LineSegments(mg.PointsGeometry(segments), mg.LineBasicMaterial(color=0xBBBBBB))
+    )
+    return height
+
+
+def _setup_js(frames: Frames, swept: np.ndarray, floor: float) -> str:
+    """The page's set-up after the commands: camera, meshcat's own grid hidden, facts."""
+    target, position = camera_pose(swept)
+    # meshcat's camera sits under a node that turns Z-up into three.js's Y-up:
+    # world (x, y, z) is (x, z, -y) in the camera's and the orbit controls' frame.
+    tx, ty, tz = (float(v) for v in target)
+    px, py, pz = (float(v) for v in position)
+    return (
+        f"  viewer.camera.position.set({px:.4f}, {pz:.4f}, {-py:.4f});\n"
+        f"  viewer.controls.target.set({tx:.4f}, {tz:.4f}, {-ty:.4f});\n"
+        "  viewer.controls.update();\n"
+        "  viewer.scene_tree.find(['Grid']).set_property('visible', false);\n"
+        f"  window.voltageAsmc.duration = {frames.t[-1] - frames.t[0]:.6f};\n"
+        f"  window.voltageAsmc.frames = {len(frames.t)};\n"
+        f"  window.voltageAsmc.floor = {floor:.6f};\n"
+        f"  window.voltageAsmc.robot = {json.dumps(['meshcat', ROOT])};\n"
+        f"  window.voltageAsmc.reference = {json.dumps(['meshcat', REFERENCE])};\n"
+    )
+
+
 def build_scene(result: Result, robot: Robot, fps: float = 30.0, play: bool = True):
-    """Send the whole animated scene to an :class:`HtmlWindow`; return (window, camera JS)."""
+    """Send the whole animated scene to an :class:`HtmlWindow`; return (window, set-up JS)."""
     with warnings.catch_warnings():  # meshcat imports its (unused) server: pyzmq deprecations
         warnings.simplefilter("ignore", DeprecationWarning)
         import meshcat
-        import meshcat.geometry as mg
         from meshcat.animation import Animation
-        from pinocchio.visualize import MeshcatVisualizer
 
     if robot.names != list(result.joint_names):
         raise ConfigError(
@@ -259,43 +238,25 @@ def build_scene(result: Result, robot: Robot, fps: float = 30.0, play: bool = Tr
     gmodel = visual_model(robot)
     window = HtmlWindow()
     vis = meshcat.Visualizer(window=window)
-    viz = MeshcatVisualizer(robot.model, None, gmodel)
-    viz.initViewer(viewer=vis)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        viz.loadViewerModel(rootNodeName=ROOT)
-    failed = [str(w.message) for w in caught if "get_image" not in str(w.message)]
-    if failed:
-        raise RobotError(f"cannot draw the robot {robot.urdf}: {failed[0]}")
+    names = _load_robot(vis, robot, gmodel)
 
     data = robot.model.createData()
     gdata = pin.GeometryData(gmodel)
-    names = [viz.getViewerNodeName(g, pin.GeometryType.VISUAL) for g in gmodel.geometryObjects]
+    boxes = _local_boxes(gmodel)
     fid = end_effector_frame(robot.model)
     ee_q = _ee_positions(robot, data, fid, frames.q)
     ee_d = _ee_positions(robot, data, fid, frames.q_d)
-
-    size = max(float(np.ptp(np.vstack([ee_q, ee_d, np.zeros((1, 3))]), axis=0).max()), 0.1)
-    marker = f"{REFERENCE}/target"
-    vis[f"{REFERENCE}/path_q_d"].set_object(
-        mg.Line(mg.PointsGeometry(ee_d.T.astype(np.float32)), mg.LineBasicMaterial(color=0xE69F00))
-    )
-    vis[f"{REFERENCE}/path_q"].set_object(
-        mg.Line(mg.PointsGeometry(ee_q.T.astype(np.float32)), mg.LineBasicMaterial(color=0x0072B2))
-    )
-    vis[marker].set_object(
-        mg.Sphere(0.03 * size + 0.01),
-        mg.MeshPhongMaterial(color=0xE69F00, transparent=True, opacity=0.45),
-    )
+    marker = _reference(vis, ee_q, ee_d)
 
     anim = Animation(default_framerate=frames.fps)
-    points = [ee_q, ee_d]
+    swept = [ee_q, ee_d]
     for k, q in enumerate(frames.q):
-        Ts = _placements(robot, gmodel, gdata, data, q)
-        points.append(np.array([T[:3, 3] for T in Ts]))
+        Ts, corners = _placements(robot, gmodel, gdata, data, q, boxes)
+        swept.append(corners)
         marker_T = np.eye(4)
         marker_T[:3, 3] = ee_d[k]
         if k == 0:  # the pose shown before the animation starts
+            first = corners
             for name, T in zip(names, Ts, strict=True):
                 vis[name].set_transform(T)
             vis[marker].set_transform(marker_T)
@@ -303,34 +264,21 @@ def build_scene(result: Result, robot: Robot, fps: float = 30.0, play: bool = Tr
             for name, T in zip(names, Ts, strict=True):
                 frame[name].set_transform(T)
             frame[marker].set_transform(marker_T)
+    swept = np.vstack(swept)
+    floor = _floor(vis, gmodel, first, swept)
     vis.set_animation(anim, play=play, repetitions=1)
-
-    target, position = camera_pose(np.vstack(points))
-    # meshcat's camera sits under a node that turns Z-up into three.js's Y-up:
-    # world (x, y, z) is (x, z, -y) in the camera's and the orbit controls' frame.
-    tx, ty, tz = (float(v) for v in target)
-    px, py, pz = (float(v) for v in position)
-    setup = (
-        f"  viewer.camera.position.set({px:.4f}, {pz:.4f}, {-py:.4f});\n"
-        f"  viewer.controls.target.set({tx:.4f}, {tz:.4f}, {-ty:.4f});\n"
-        "  viewer.controls.update();\n"
-        f"  window.voltageAsmc.duration = {frames.t[-1] - frames.t[0]:.6f};\n"
-        f"  window.voltageAsmc.frames = {len(frames.t)};\n"
-        f"  window.voltageAsmc.robot = {json.dumps(['meshcat', ROOT])};\n"
-        f"  window.voltageAsmc.reference = {json.dumps(['meshcat', REFERENCE])};\n"
-    )
-    return window, setup
+    return window, _setup_js(frames, swept, floor)
 
 
 def animation_html(result: Result, robot: Robot | None = None, fps: float = 30.0) -> str:
     """The self-contained HTML page animating ``result`` (robot from its config if None)."""
     robot = robot if robot is not None else robot_of(result)
     window, setup = build_scene(result, robot, fps)
-    title = f"{result.controller} on {robot.model.name or robot.urdf.stem}"
+    title = f"{controller_title(result.controller)} on {robot.model.name or robot.urdf.stem}"
     caption = (
         f"{title}, {result.t[-1] - result.t[0]:g} s at real speed, {fps:g} fps. "
         "Blue: end-effector path of q; orange: path of q_d, sphere: reference end effector. "
-        "Controls: Animations (play, pause, time)."
+        "Open Controls > Animations to play, pause or scrub."
     )
     return window.get_scene(title=title, setup_js=setup, caption=caption)
 
