@@ -164,10 +164,11 @@ def test_compare_refuses_different_robots(scara):
 
 # ------------------------------------------------------------------ every shipped config
 
+#: every shipped run config (sweep files, with grid: or random:, excluded)
 SHIPPED = sorted(
     p.name
     for p in (ROOT / "configs").glob("*.yaml")
-    if "robot" in (yaml.safe_load(p.read_text()) or {})
+    if not {"grid", "random"} & set(yaml.safe_load(p.read_text()) or {})
 )
 
 
