@@ -20,3 +20,14 @@ def scara_config() -> Path:
 @pytest.fixture(scope="session")
 def ur5_config() -> Path:
     return ROOT / "configs" / "ur5.yaml"
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """One headless Debian chromium for every browser test (skipped without it)."""
+    from browser_pages import CHROMIUM, chromium_context
+
+    if not CHROMIUM.exists():
+        pytest.skip("Debian chromium is not installed (.ci/run installs it with apt-get)")
+    with chromium_context() as context:
+        yield context

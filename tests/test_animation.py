@@ -11,11 +11,9 @@ from __future__ import annotations
 
 import base64
 import gzip
-import io
 import os
 import re
 import struct
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +22,7 @@ import pytest
 import umsgpack
 
 import voltage_asmc as va
+from browser_pages import check_page
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.animation import (
     camera_pose,
@@ -33,19 +32,6 @@ from voltage_asmc.results.animation import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-CHROMIUM = Path("/usr/bin/chromium")
-# Flags measured in tech-notes: WebGL renders only with swiftshader allowed.
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--enable-unsafe-swiftshader",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 FPS = 10
 
 # Short runs: 2 s of the SCARA (the default reference moves 0.06 rad/m in 2 s)
@@ -115,16 +101,45 @@ def test_bad_fps_is_a_config_error(runs, fps, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-def test_camera_frames_the_points():
-    pts = np.array([[0.0, 0.0, 0.0], [0.4, 0.2, 1.0], [-0.2, 0.1, 0.5]])
+def _image(points, target, position):
+    """Screen coordinates of points in a 640 x 480 view, -1..1 from edge to edge."""
+    back = (position - target) / np.linalg.norm(position - target)
+    right = np.cross([0, 0, 1], back)
+    right /= np.linalg.norm(right)
+    up = np.cross(back, right)
+    tan_v = np.tan(np.radians(37.5))  # meshcat's 75 deg vertical field of view
+    r = points - position
+    depth = -r @ back
+    assert np.all(depth > 0)
+    return r @ right / depth / (tan_v * 640 / 480), r @ up / depth / tan_v
+
+
+@pytest.mark.parametrize(
+    "points",
+    [
+        # a SCARA-like region: a 1.6 m column, 0.6 m arm, a quill from 0.2 m to 3 m
+        [[0.0, 0.0, 0.0], [0.6, 0.1, 1.5], [0.2, 0.55, 0.2], [0.3, 0.4, 3.0], [-0.2, -0.2, 0.05]],
+        [[0.0, 0.0, 0.0], [0.4, 0.2, 1.0], [-0.2, 0.1, 0.5]],
+    ],
+)
+def test_camera_frames_the_points(points):
+    """Every point lies inside the view of a 640 x 480 window, from 40 deg above."""
+    pts = np.array(points)
     target, position = camera_pose(pts)
-    np.testing.assert_allclose(target, [0.1, 0.1, 0.5])
-    # Every point lies inside the cone of the 75 degree field of view.
-    axis = (target - position) / np.linalg.norm(target - position)
-    for p in pts:
-        v = p - position
-        angle = np.degrees(np.arccos(v @ axis / np.linalg.norm(v)))
-        assert angle < 37.5
+    back = (position - target) / np.linalg.norm(position - target)
+    assert np.degrees(np.arcsin(back[2])) == pytest.approx(40.0)
+    u, v = _image(pts, target, position)
+    assert max(np.abs(u).max(), np.abs(v).max()) < 1.0
+
+
+def test_camera_is_as_close_as_the_margin_allows():
+    pts = np.array([[0.0, 0.0, 0.0], [0.6, 0.1, 1.5], [0.2, 0.55, 0.2], [0.3, 0.4, 3.0]])
+    u, v = _image(pts, *camera_pose(pts))
+    # the binding axis: both edges reached up to the margin (1 / 1.15), so centred
+    extent = max(np.abs(u).max(), np.abs(v).max())
+    assert extent == pytest.approx(1 / 1.15, abs=1e-6)
+    binding = v if np.abs(v).max() >= np.abs(u).max() else u
+    assert binding.min() == pytest.approx(-binding.max(), abs=0.1)
 
 
 def test_page_is_self_contained(pages):
@@ -208,92 +223,6 @@ def test_animate_command_remakes_the_page(runs, tmp_path):
 # ------------------------------------------------------------------ the browser
 
 
-def _png(data_url: str) -> np.ndarray:
-    import matplotlib.image as mpimg
-
-    return mpimg.imread(io.BytesIO(base64.b64decode(data_url.split(",", 1)[1])), format="png")
-
-
-def _differing(a: np.ndarray, b: np.ndarray) -> int:
-    return int((np.abs(a[..., :3] - b[..., :3]).max(axis=-1) > 0.02).sum())
-
-
-def check_page(browser, url: str, timeout_ms: float = 30_000) -> dict:
-    """Load ``url``, wait for the scene and return what was measured; raise
-    AssertionError unless the robot is drawn, moves, the page has no errors and
-    makes no request besides itself."""
-    page = browser.new_page()
-    errors: list[str] = []
-    requests: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("request", lambda r: requests.append(r.url))
-    try:
-        page.goto(url)
-        try:
-            page.wait_for_function(
-                "window.voltageAsmc && (window.voltageAsmc.ready || window.voltageAsmc.error)",
-                timeout=timeout_ms,
-            )
-        except Exception as exc:  # playwright's TimeoutError
-            raise AssertionError(f"the scene never became ready: {exc}") from None
-        state = page.evaluate("window.voltageAsmc")
-        assert state["ready"] and not state["error"], f"the page failed: {state['error']}"
-        assert errors == [], f"page errors: {errors}"
-        robot_meshes = page.evaluate(
-            """() => { let n = 0;
-                viewer.scene_tree.find(window.voltageAsmc.robot).object.traverse(
-                    (o) => { if (o.isMesh) n += 1; });
-                return n; }"""
-        )
-        assert robot_meshes > 0, "no robot mesh in the scene tree"
-        # Hide the reference first, so that only the robot can make a difference.
-        page.evaluate(
-            "viewer.scene_tree.find(window.voltageAsmc.reference).set_property('visible', false)"
-        )
-        page.evaluate("viewer.animator.pause(); viewer.animator.seek(0)")
-        start = _png(page.evaluate("viewer.capture_image()"))
-        page.evaluate("viewer.animator.seek(window.voltageAsmc.duration)")
-        end = _png(page.evaluate("viewer.capture_image()"))
-        page.evaluate(
-            "viewer.scene_tree.find(window.voltageAsmc.robot).set_property('visible', false)"
-        )
-        hidden = _png(page.evaluate("viewer.capture_image()"))
-        robot_only = end
-        found = {
-            "meshes": robot_meshes,
-            "moved": _differing(start, end),
-            "robot": _differing(hidden, robot_only),
-            "requests": requests,
-        }
-        assert found["robot"] > 2000, f"hiding the robot changes {found['robot']} pixels"
-        assert found["moved"] > 200, f"the robot moves {found['moved']} pixels"
-        assert requests == [url], f"requests besides the page: {requests}"
-        assert errors == [], f"page errors: {errors}"
-        return found
-    finally:
-        page.close()
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if not CHROMIUM.exists():
-        pytest.skip("Debian chromium is not installed (.ci/run installs it with apt-get)")
-    from playwright.sync_api import sync_playwright
-
-    with tempfile.TemporaryDirectory() as profile, sync_playwright() as p:
-        context = p.chromium.launch_persistent_context(
-            profile,
-            executable_path=str(CHROMIUM),
-            headless=True,
-            args=CHROMIUM_ARGS,
-            viewport={"width": 640, "height": 480},
-        )
-        # Anything that is not the file itself is refused (and still recorded).
-        context.route(re.compile(r"^(https?|wss?|ftp)://"), lambda route: route.abort())
-        yield context
-        context.close()
-
-
 @pytest.mark.parametrize("name", list(RUNS))
 def test_robot_is_drawn_and_moves_in_chromium(browser, pages, name):
     found = check_page(browser, pages[name].as_uri())
@@ -324,9 +253,9 @@ def test_check_fails_on_a_page_without_the_robot(browser, pages, tmp_path):
     # The scene replays, then the robot is removed: only the empty scene is drawn.
     empty.write_text(
         html.replace(
-            "  viewer.gui.open();",
+            "  viewer.gui.close();",
             "  viewer.scene_tree.find(window.voltageAsmc.robot).set_property('visible', false);\n"
-            "  window.voltageAsmc.robot = ['meshcat', 'nothing'];\n  viewer.gui.open();",
+            "  window.voltageAsmc.robot = ['meshcat', 'nothing'];\n  viewer.gui.close();",
         )
     )
     with pytest.raises(AssertionError, match="no robot mesh|hiding the robot"):
