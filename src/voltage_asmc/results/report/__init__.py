@@ -1,0 +1,181 @@
+"""``report.html``: the page a researcher opens first in a result folder.
+
+One self-contained HTML file per folder (no server, no network request, no
+script): what was run (robot, controller and its gains, motors, reference,
+disturbance, time settings), the metrics with units, the figures (embedded),
+the animation (a link to ``animation.html`` beside it), and the resolved
+config. :func:`write_report` recognises three kinds of folder:
+
+* a **run** (``simulate``, or one controller of a comparison): ``config.yaml``,
+  ``metrics.json``, ``timeseries.npz``, ``figures/``;
+* a **comparison** (``compare``): ``comparison.csv`` and one run folder per
+  controller; the report ranks the controllers and links each run's report;
+* a **sweep** (``sweep``): ``sweep.yaml``, ``summary.md``, ``summary.png``.
+
+Figures are taken from ``figures/`` (PNG, else SVG); if there are none (PDF
+figures, or ``--no-plots``) they are drawn in memory for the page.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import yaml
+
+from ...errors import ConfigError
+from ..atomic import atomic_write_text
+from ..figures.labels import controller_title
+from .facts import metrics_table, setup_table
+from .page import Link, Section, figure_url, folder_images, images, render
+from .ranking import metrics_by_joint, ranking_table, read_rows
+from .sweep import sweep_sections
+
+REPORT = "report.html"
+
+
+def report_kind(folder: str | Path) -> str:
+    """``"run"``, ``"compare"`` or ``"sweep"``; else a :class:`ConfigError`."""
+    folder = Path(folder)
+    if (folder / "comparison.csv").is_file():
+        return "compare"
+    if (folder / "sweep.yaml").is_file():
+        return "sweep"
+    if all((folder / f).is_file() for f in ("config.yaml", "metrics.json", "timeseries.npz")):
+        return "run"
+    raise ConfigError(
+        "not a voltage-asmc result folder (a run, a comparison or a sweep)", None, folder
+    )
+
+
+def _run_images(folder: Path) -> dict[str, str]:
+    urls = folder_images(folder / "figures")
+    if urls:
+        return urls
+    from ..figures import result_figures
+    from ..result import load_result
+
+    return {name: figure_url(fig) for name, fig in result_figures(load_result(folder)).items()}
+
+
+def run_html(folder: str | Path) -> str:
+    """The report of one run folder."""
+    folder = Path(folder)
+    config = yaml.safe_load((folder / "config.yaml").read_text()) or {}
+    metrics = json.loads((folder / "metrics.json").read_text())
+    controller = str(metrics.get("controller") or (config.get("controller") or {}).get("type"))
+    robot = (config.get("robot") or {}).get("example_robot_data") or Path(
+        str((config.get("robot") or {}).get("urdf", "robot"))
+    ).stem
+    duration = (config.get("simulation") or {}).get("duration")
+    sections = [
+        Section("What was run", tables=[setup_table(config, metrics, controller)]),
+        Section("Metrics", tables=[metrics_table(metrics)]),
+    ]
+    if (folder / "animation.html").is_file():
+        sections.append(
+            Section(
+                "Animation",
+                link=Link(
+                    "animation.html",
+                    "Open the 3D animation (animation.html, in this folder)",
+                    ": the robot along the simulated q(t) at real speed, the reference path, "
+                    "one self-contained page.",
+                ),
+            )
+        )
+    sections.append(Section("Figures", images=images(_run_images(folder))))
+    sections.append(_config_section(yaml.safe_dump(config, sort_keys=False)))
+    title = f"{controller_title(controller)} on {robot}"
+    subtitle = f"{duration} s simulated; result folder {folder.resolve()}"
+    return render(title, subtitle, sections, folder.resolve())
+
+
+def _config_section(text: str, heading: str = "Resolved config") -> Section:
+    return Section(
+        heading,
+        text="Every value the run used (reload it to repeat the run: config.yaml).",
+        pre=text,
+        pre_summary="config.yaml",
+    )
+
+
+def compare_html(folder: str | Path) -> str:
+    """The report of a comparison folder."""
+    folder = Path(folder)
+    rows = read_rows(folder / "comparison.csv")
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
+    first = folder / controllers[0]
+    config = yaml.safe_load((first / "config.yaml").read_text()) or {}
+    metrics = json.loads((first / "metrics.json").read_text())
+    setup = setup_table(config, metrics, controllers[0])
+    setup.rows = [r for r in setup.rows if r[0] not in ("controller", "gains", "run")]
+    setup.rows.insert(2, ["controllers", ", ".join(controller_title(c) for c in controllers)])
+    urls = folder_images(folder / "figures")
+    if not urls:
+        from ..figures import overlay_figures
+        from ..result import load_result
+
+        runs = {c: load_result(folder / c) for c in controllers}
+        urls = {name: figure_url(fig) for name, fig in overlay_figures(runs).items()}
+    links = [
+        Link(f"{c}/{REPORT}", f"{controller_title(c)}: its own report", f" ({c}/)")
+        for c in controllers
+    ]
+    sections = [
+        Section("What was run", tables=[setup]),
+        Section("Ranking", tables=[ranking_table(rows)]),
+        Section("Metrics per joint", tables=[metrics_by_joint(rows)]),
+        Section("Figures", images=images(urls, wide=("compare_errors", "compare_disturbance"))),
+        Section("Each controller", links=links),
+        _config_section(
+            yaml.safe_dump(config, sort_keys=False), f"Resolved config of {controllers[0]}"
+        ),
+    ]
+    title = "Comparison: " + ", ".join(controller_title(c) for c in controllers)
+    return render(title, f"result folder {folder.resolve()}", sections, folder.resolve())
+
+
+def sweep_html(folder: str | Path) -> str:
+    """The report of a sweep folder."""
+    folder = Path(folder)
+    title, subtitle, sections = sweep_sections(folder)
+    return render(title, subtitle, sections, folder.resolve())
+
+
+def report_html(folder: str | Path) -> str:
+    """The report page of a run, comparison or sweep folder."""
+    kind = report_kind(folder)
+    return {"run": run_html, "compare": compare_html, "sweep": sweep_html}[kind](folder)
+
+
+def _write(path: Path, html: str) -> None:
+    """Write a page atomically, as ASCII (characters beyond it as HTML references),
+    readable by everyone the umask allows (mkstemp makes files private)."""
+    atomic_write_text(path, html.encode("ascii", "xmlcharrefreplace").decode("ascii"))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
+def write_report(folder: str | Path) -> Path:
+    """Write ``folder/report.html`` (and, for a comparison, each controller's); return it."""
+    folder = Path(folder)
+    if report_kind(folder) == "compare":
+        for c in dict.fromkeys(r["controller"] for r in read_rows(folder / "comparison.csv")):
+            _write(folder / c / REPORT, run_html(folder / c))
+    path = folder / REPORT
+    _write(path, report_html(folder))
+    return path.resolve()
+
+
+__all__ = [
+    "REPORT",
+    "compare_html",
+    "report_html",
+    "report_kind",
+    "run_html",
+    "sweep_html",
+    "write_report",
+]
