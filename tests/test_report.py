@@ -1,0 +1,205 @@
+"""report.html of run, comparison and sweep folders: content, and in chromium no
+page error, every image decoded, no request besides the page itself."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import voltage_asmc as va
+from voltage_asmc.errors import ConfigError
+from voltage_asmc.results.animation import write_animation
+from voltage_asmc.results.figures import write_figures
+from voltage_asmc.results.report import report_html, report_kind, write_report
+from voltage_asmc.results.report.ranking import ranks
+from voltage_asmc.studies.sweep_summary import GroupStats, write_summary
+
+ROOT = Path(__file__).resolve().parents[1]
+SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
+
+
+def _run(folder: Path, *overrides: str, fmt: str | None = "png", html: bool = True) -> va.Result:
+    cfg = va.load_config(ROOT / "configs/scara.yaml", [*SHORT, *overrides])
+    setup = va.build(cfg)
+    result = va.simulate(setup)
+    result.metrics["joint_units"] = result.units["q"]
+    result.save(folder)
+    if fmt is not None:
+        write_figures(result, folder / "figures", fmt)
+    if html:
+        write_animation(result, folder / "animation.html", setup.robot, 4)
+    return result
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("report") / "run"
+    _run(folder)
+    write_report(folder)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def compare_dir(tmp_path_factory):
+    from voltage_asmc.studies.compare import run_comparison, write_comparison
+
+    cfg = va.load_config(ROOT / "configs/scara.yaml", SHORT)
+    results = run_comparison(cfg, ["asmc", "smc", "dsmc"])
+    folder = write_comparison(results, tmp_path_factory.mktemp("report") / "cmp", fmt="png")
+    write_report(folder)
+    return folder
+
+
+def images_of(html: str) -> list[str]:
+    return re.findall(r'<img src="([^"]+)" alt="([^"]+)"', html)
+
+
+def test_run_report_says_what_was_run(run_dir):
+    html = (run_dir / "report.html").read_text()
+    assert "<title>Proposed ASMC on scara</title>" in html
+    for fact in (
+        "joint1 [rad], joint2 [rad], joint3 [m]",
+        "lambda = 10, eta = 0.001, theta = 750",
+        "U_max = 40 V",
+        "pulse 2 V from 0.5 s for 0.5 s",
+        "cosine, amplitude = 0.6 rad | m, period = 28 s",
+    ):
+        assert fact in html, fact
+    metrics = yaml.safe_load((run_dir / "metrics.json").read_text())
+    value = f"{metrics['rms_error_steady'][2]:.4g} m"
+    assert value in html  # the metrics table, with the joint's unit
+    names = [alt for _, alt in images_of(html)]
+    assert names[:2] == ["errors", "voltages"]  # the claims first
+    assert sorted(names) == sorted(p.stem for p in (run_dir / "figures").iterdir())
+    assert all(src.startswith("data:image/png;base64,") for src, _ in images_of(html))
+    assert 'href="animation.html"' in html
+    assert "controller:" in html and "type: asmc" in html  # the resolved config
+    assert re.findall(r'(?:src|href)="([^"#]+)"', html) == ["animation.html"] + [
+        src for src, _ in images_of(html)
+    ]
+
+
+def test_report_without_figure_files_draws_them(tmp_path):
+    """--format pdf (or --no-plots): the page draws its figures in memory."""
+    folder = tmp_path / "run"
+    _run(folder, "simulation.duration=0.3", fmt="pdf", html=False)
+    html = report_html(folder)
+    names = [alt for _, alt in images_of(html)]
+    assert "errors" in names and "legendre" in names
+    assert "animation.html" not in html
+    assert all(src.startswith("data:image/png;base64,") for src, _ in images_of(html))
+    # nothing written besides the PDFs
+    assert {p.suffix for p in (folder / "figures").iterdir()} == {".pdf"}
+
+
+def test_svg_figures_are_embedded(tmp_path):
+    folder = tmp_path / "run"
+    _run(folder, "simulation.duration=0.3", fmt="svg", html=False)
+    srcs = [src for src, _ in images_of(report_html(folder))]
+    assert srcs and all(s.startswith("data:image/svg+xml;base64,") for s in srcs)
+
+
+def test_compare_report_ranks_the_controllers(compare_dir):
+    html = (compare_dir / "report.html").read_text()
+    assert report_kind(compare_dir) == "compare"
+    ranking = html[html.index('id="ranking"') : html.index('id="metrics-per-joint"')]
+    order = [m for m in re.findall(r"<td>([^<]+)</td>", ranking) if "SMC" in m or "ASMC" in m]
+    assert order[0] == "Proposed ASMC"
+    assert set(order) == {
+        "Proposed ASMC",
+        "Conventional SMC, eq. (32)",
+        "Dynamic SMC, eqs. (33)-(34)",
+    }
+    assert [alt for _, alt in images_of(html)] == [
+        "compare_errors",
+        "compare_voltages",
+        "compare_disturbance",
+    ]
+    for c in ("asmc", "smc", "dsmc"):
+        assert f'href="{c}/report.html"' in html
+        assert (compare_dir / c / "report.html").is_file()
+
+
+def test_ranks_share_ties():
+    rows = [
+        {"joint": "j", "unit": "rad", "controller": c, "rms_error": v, "chattering": w}
+        for c, v, w in [("a", "1", "5"), ("b", "2", "5"), ("c", "1", "7")]
+    ]
+    r = ranks(rows)
+    assert r[("j", "rms_error")] == {"a": 1, "b": 3, "c": 1}
+    assert r[("j", "chattering")] == {"a": 1, "b": 1, "c": 3}
+
+
+def test_sweep_report(tmp_path):
+    from voltage_asmc.studies.sweep import load_sweep
+
+    sw = load_sweep(ROOT / "configs/sweep-disturbance.yaml")
+    joints, units = ["joint1", "joint2", "joint3"], ["rad", "rad", "m"]
+    stats = [
+        GroupStats(c, {"disturbance.amplitude": "2"}, 1, 0, np.full((1, 3), 1e-4))
+        for c in ("asmc", "smc")
+    ]
+    rows = [{"run_id": str(i), "status": "ok", "error": ""} for i in range(2)]
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(sw.identity(), sort_keys=False))
+    write_summary(tmp_path, stats, rows, sw, "rms_error_steady", joints, units)
+    path = write_report(tmp_path)
+    html = path.read_text()
+    assert report_kind(tmp_path) == "sweep"
+    assert "Conventional SMC, eq. (32)" in html and "joint1 median [rad]" in html
+    assert [alt for _, alt in images_of(html)] == ["summary"]
+
+
+def test_not_a_result_folder(tmp_path):
+    with pytest.raises(ConfigError, match="not a voltage-asmc result folder"):
+        write_report(tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------ in chromium
+
+
+def open_report(browser, path: Path) -> dict:
+    """Load a report; return its page errors, requests and images (complete, width)."""
+    page = browser.new_page()
+    errors: list[str] = []
+    requests: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: requests.append(r.url))
+    try:
+        page.goto(path.as_uri())
+        page.wait_for_load_state("load")
+        imgs = page.evaluate(
+            "Promise.all(Array.from(document.images).map(async (i) => {"
+            " try { await i.decode(); } catch (e) { return [i.alt, false, 0]; }"
+            " return [i.alt, i.complete, i.naturalWidth]; }))"
+        )
+        return {"errors": errors, "requests": requests, "images": imgs}
+    finally:
+        page.close()
+
+
+@pytest.mark.browser
+def test_reports_load_cleanly_in_chromium(browser, run_dir, compare_dir):
+    for path in (
+        run_dir / "report.html",
+        compare_dir / "report.html",
+        compare_dir / "smc" / "report.html",
+    ):
+        found = open_report(browser, path)
+        assert found["errors"] == [], path
+        assert found["requests"] == [path.as_uri()], path
+        assert found["images"] and all(ok and width > 500 for _, ok, width in found["images"])
+
+
+@pytest.mark.browser
+def test_broken_image_is_caught(browser, run_dir, tmp_path):
+    html = (run_dir / "report.html").read_text()
+    src, _ = images_of(html)[0]
+    broken = tmp_path / "report.html"
+    broken.write_text(html.replace(src, "data:image/png;base64,iVBORw0KGgoAAAAAAAA"))
+    found = open_report(browser, broken)
+    assert not all(ok and width > 0 for _, ok, width in found["images"])
