@@ -83,7 +83,8 @@ class _Runs:
             if voltages and self.banded[name]:
                 handles.append(band_handle(COLORS[k % len(COLORS)]))
             else:
-                handles.append(Line2D([], [], **look(k, self.count)))
+                style_k = {k_: v for k_, v in look(k, self.count).items() if k_ != "markevery"}
+                handles.append(Line2D([], [], **style_k))
             labels.append(controller_title(name))
         figure_legend(fig, handles, labels, title)
 

@@ -57,6 +57,9 @@ STYLE = {
     "axes.formatter.limits": (-3, 4),
 }
 
+#: markers of a line every this share of its samples (eight per line)
+MARK_SPACING = 0.125
+
 #: Decimate long series to at most this many points per line, keeping the
 #: min and max of each bucket (chattering stays visible, SVG/PDF stay small).
 MAX_POINTS = 4000
@@ -78,13 +81,13 @@ def style():
 
 def look(k: int, count: int = 1) -> dict:
     """Colour, dash and marker of line ``k`` of ``count`` on an axis (joint k keeps
-    its look on every axis); markers every 1/8 of the axis diagonal, at a phase
-    of their own."""
+    its look on every axis); ``markevery`` here is (phase, spacing) as shares of
+    the line's samples, turned into sample indices by :func:`plot`."""
     return {
         "color": COLORS[k % len(COLORS)],
         "ls": DASHES[k % len(DASHES)],
         "marker": MARKERS[k % len(MARKERS)],
-        "markevery": (0.125 * (k % max(count, 1) + 0.5) / max(count, 1), 0.125),
+        "markevery": (MARK_SPACING * (k % max(count, 1) + 0.5) / max(count, 1), MARK_SPACING),
     }
 
 
@@ -110,8 +113,13 @@ def decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
 
 
 def plot(ax, t, y, **kw) -> Line2D:
-    """One decimated line."""
+    """One decimated line; a (phase, spacing) ``markevery`` of :func:`look` puts the
+    markers at evenly spaced samples (evenly in time, also on a zigzag line)."""
     tt, yy = decimate(t, y)
+    mark = kw.get("markevery")
+    if isinstance(mark, tuple) and all(isinstance(v, float) for v in mark):
+        step = max(1, round(mark[1] * len(tt)))
+        kw["markevery"] = (min(round(mark[0] * len(tt)), len(tt) - 1), step)
     return ax.plot(tt, yy, **kw)[0]
 
 
