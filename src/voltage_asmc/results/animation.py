@@ -276,9 +276,8 @@ def animation_html(result: Result, robot: Robot | None = None, fps: float = 30.0
     window, setup = build_scene(result, robot, fps)
     title = f"{controller_title(result.controller)} on {robot.model.name or robot.urdf.stem}"
     caption = (
-        f"{title}, {result.t[-1] - result.t[0]:g} s at real speed, {fps:g} fps. "
-        "Blue: end-effector path of q; orange: path of q_d, sphere: reference end effector. "
-        "Open Controls > Animations to play, pause or scrub."
+        f"{title}, {result.t[-1] - result.t[0]:g} s at real speed. Blue: end-effector path "
+        "of q; orange: of q_d (sphere: its end effector). Open Controls > Animations to replay."
     )
     return window.get_scene(title=title, setup_js=setup, caption=caption)
 
