@@ -88,8 +88,7 @@ def run_html(folder: str | Path) -> str:
     sections.append(Section("Figures", images=images(_run_images(folder))))
     sections.append(_config_section(yaml.safe_dump(config, sort_keys=False)))
     title = f"{controller_title(controller)} on {robot}"
-    subtitle = f"{duration} s simulated; result folder {folder.resolve()}"
-    return render(title, subtitle, sections, folder.resolve())
+    return render(title, f"{duration} s simulated", sections)
 
 
 def _config_section(text: str, heading: str = "Resolved config") -> Section:
@@ -134,14 +133,14 @@ def compare_html(folder: str | Path) -> str:
         ),
     ]
     title = "Comparison: " + ", ".join(controller_title(c) for c in controllers)
-    return render(title, f"result folder {folder.resolve()}", sections, folder.resolve())
+    return render(title, f"{len(controllers)} controllers on one set-up", sections)
 
 
 def sweep_html(folder: str | Path) -> str:
     """The report of a sweep folder."""
     folder = Path(folder)
     title, subtitle, sections = sweep_sections(folder)
-    return render(title, subtitle, sections, folder.resolve())
+    return render(title, subtitle, sections)
 
 
 def report_html(folder: str | Path) -> str:

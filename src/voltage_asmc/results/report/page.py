@@ -129,7 +129,7 @@ def _version() -> str:
         return "(source tree)"
 
 
-def render(title: str, subtitle: str, sections: list[Section], folder: Path) -> str:
+def render(title: str, subtitle: str, sections: list[Section]) -> str:
     """The report page's HTML."""
     from jinja2 import Environment, PackageLoader, select_autoescape
 
@@ -145,6 +145,5 @@ def render(title: str, subtitle: str, sections: list[Section], folder: Path) -> 
         title=title,
         subtitle=subtitle,
         sections=sections,
-        folder=str(folder),
         version=_version(),
     )

@@ -82,4 +82,4 @@ def sweep_sections(folder: Path) -> tuple[str, str, list[Section]]:
         )
     )
     runs = spec.get("runs", "?")
-    return "Sweep summary", f"{runs} runs; result folder {folder.resolve()}", sections
+    return "Sweep summary", f"{runs} runs", sections
