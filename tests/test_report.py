@@ -203,3 +203,11 @@ def test_broken_image_is_caught(browser, run_dir, tmp_path):
     broken.write_text(html.replace(src, "data:image/png;base64,iVBORw0KGgoAAAAAAAA"))
     found = open_report(browser, broken)
     assert not all(ok and width > 0 for _, ok, width in found["images"])
+
+
+def test_report_without_figures(tmp_path):
+    folder = tmp_path / "run"
+    _run(folder, "simulation.duration=0.3", fmt=None, html=False)
+    html = (write_report(folder, figures=False)).read_text()
+    assert images_of(html) == [] and "--no-plots" in html
+    assert images_of(report_html(folder))  # drawn when asked for

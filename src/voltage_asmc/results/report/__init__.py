@@ -33,6 +33,9 @@ from .ranking import metrics_by_joint, ranking_table, read_rows
 from .sweep import sweep_sections
 
 REPORT = "report.html"
+NO_FIGURES = (
+    "Not drawn for this folder (--no-plots); `voltage-asmc report FOLDER` draws them into the page."
+)
 
 
 def report_kind(folder: str | Path) -> str:
@@ -59,8 +62,14 @@ def _run_images(folder: Path) -> dict[str, str]:
     return {name: figure_url(fig) for name, fig in result_figures(load_result(folder)).items()}
 
 
-def run_html(folder: str | Path) -> str:
-    """The report of one run folder."""
+def _figures_section(urls: dict[str, str] | None, wide: tuple[str, ...] = ()) -> Section:
+    if urls is None:
+        return Section("Figures", text=NO_FIGURES)
+    return Section("Figures", images=images(urls, wide))
+
+
+def run_html(folder: str | Path, figures: bool = True) -> str:
+    """The report of one run folder (``figures=False``: without figures)."""
     folder = Path(folder)
     config = yaml.safe_load((folder / "config.yaml").read_text()) or {}
     metrics = json.loads((folder / "metrics.json").read_text())
@@ -85,7 +94,7 @@ def run_html(folder: str | Path) -> str:
                 ),
             )
         )
-    sections.append(Section("Figures", images=images(_run_images(folder))))
+    sections.append(_figures_section(_run_images(folder) if figures else None))
     sections.append(_config_section(yaml.safe_dump(config, sort_keys=False)))
     title = f"{controller_title(controller)} on {robot}"
     return render(title, f"{duration} s simulated", sections)
@@ -100,8 +109,8 @@ def _config_section(text: str, heading: str = "Resolved config") -> Section:
     )
 
 
-def compare_html(folder: str | Path) -> str:
-    """The report of a comparison folder."""
+def compare_html(folder: str | Path, figures: bool = True) -> str:
+    """The report of a comparison folder (``figures=False``: without figures)."""
     folder = Path(folder)
     rows = read_rows(folder / "comparison.csv")
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
@@ -111,8 +120,8 @@ def compare_html(folder: str | Path) -> str:
     setup = setup_table(config, metrics, controllers[0])
     setup.rows = [r for r in setup.rows if r[0] not in ("controller", "gains", "run")]
     setup.rows.insert(2, ["controllers", ", ".join(controller_title(c) for c in controllers)])
-    urls = folder_images(folder / "figures")
-    if not urls:
+    urls = folder_images(folder / "figures") if figures else None
+    if urls == {}:
         from ..figures import overlay_figures
         from ..result import load_result
 
@@ -126,7 +135,7 @@ def compare_html(folder: str | Path) -> str:
         Section("What was run", tables=[setup]),
         Section("Ranking", tables=[ranking_table(rows)]),
         Section("Metrics per joint", tables=[metrics_by_joint(rows)]),
-        Section("Figures", images=images(urls, wide=("compare_errors", "compare_disturbance"))),
+        _figures_section(urls, ("compare_errors", "compare_disturbance")),
         Section("Each controller", links=links),
         _config_section(
             yaml.safe_dump(config, sort_keys=False), f"Resolved config of {controllers[0]}"
@@ -143,10 +152,12 @@ def sweep_html(folder: str | Path) -> str:
     return render(title, subtitle, sections)
 
 
-def report_html(folder: str | Path) -> str:
+def report_html(folder: str | Path, figures: bool = True) -> str:
     """The report page of a run, comparison or sweep folder."""
     kind = report_kind(folder)
-    return {"run": run_html, "compare": compare_html, "sweep": sweep_html}[kind](folder)
+    if kind == "sweep":
+        return sweep_html(folder)
+    return {"run": run_html, "compare": compare_html}[kind](folder, figures)
 
 
 def _write(path: Path, html: str) -> None:
@@ -158,14 +169,18 @@ def _write(path: Path, html: str) -> None:
     os.chmod(path, 0o666 & ~umask)
 
 
-def write_report(folder: str | Path) -> Path:
-    """Write ``folder/report.html`` (and, for a comparison, each controller's); return it."""
+def write_report(folder: str | Path, figures: bool = True) -> Path:
+    """Write ``folder/report.html`` (and, for a comparison, each controller's); return it.
+
+    Figures come from ``figures/`` or, if there are none, are drawn for the page;
+    ``figures=False`` leaves them out (``--no-plots``).
+    """
     folder = Path(folder)
     if report_kind(folder) == "compare":
         for c in dict.fromkeys(r["controller"] for r in read_rows(folder / "comparison.csv")):
-            _write(folder / c / REPORT, run_html(folder / c))
+            _write(folder / c / REPORT, run_html(folder / c, figures))
     path = folder / REPORT
-    _write(path, report_html(folder))
+    _write(path, report_html(folder, figures))
     return path.resolve()
 
 
