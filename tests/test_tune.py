@@ -22,7 +22,7 @@ import yaml
 from voltage_asmc import load_config
 from voltage_asmc.cli import main
 from voltage_asmc.controllers.gains import controller_params
-from voltage_asmc.sim.simulator import simulate
+from voltage_asmc.sim import simulate
 from voltage_asmc.studies.tune import evaluate, run_tuning
 
 ROOT = Path(__file__).parents[1]

@@ -23,8 +23,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +32,7 @@ import pinocchio as pin
 
 from ..errors import ConfigError, RobotError
 from ..model.robot import Robot
+from .atomic import atomic_write_bytes
 from .camera import camera_pose, floor_grid
 from .figures.labels import controller_title
 from .meshes import mesh_object
@@ -297,19 +296,5 @@ def write_animation(
     path = Path(path)
     html = animation_html(result, robot, fps)
     path.parent.mkdir(parents=True, exist_ok=True)
-    _atomic_write_bytes(path, html.encode("utf-8"))
+    atomic_write_bytes(path, html.encode("utf-8"))
     return path.resolve()
-
-
-def _atomic_write_bytes(path: Path, content: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(content)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a page is meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise

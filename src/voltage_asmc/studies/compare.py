@@ -97,7 +97,7 @@ def run_comparison(
         ConfigError: a bad name or gain block (before anything runs).
         SimulationError: a run diverged (the message names the controller).
     """
-    from ..sim.simulator import build, simulate
+    from ..sim import build, simulate
 
     configs = controller_configs(config, parse_controllers(list(names)))
     setups = {name: build(cfg) for name, cfg in configs.items()}
@@ -112,7 +112,6 @@ def run_comparison(
             result = simulate(setup, progress=report)
         except SimulationError as exc:
             raise SimulationError(f"controller '{name}': {exc}", exc.time, exc.joint) from None
-        result.metrics["joint_units"] = result.units["q"]
         results[name] = result
     return results
 

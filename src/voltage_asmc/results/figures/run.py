@@ -7,13 +7,14 @@ from __future__ import annotations
 from matplotlib.figure import Figure
 
 from ..result import Result
+from ..signals import SIGNALS
 from .errors import error_figure, unit_groups
 from .labels import controller_title, symbol, units_text
 from .style import ROW, lines_legend, look, new_figure, plot, style, xlabel_bottom
 from .voltages import voltage_figure
 
-#: Signals of the plant and the reference (everything else a controller logged).
-PLANT_SIGNALS = {"q", "q_dot", "q_d", "q_d_dot", "q_d_ddot", "U_cmd", "U", "d", "Ia"}
+#: Signals of the plant, the reference and the voltages (everything else a controller logged).
+PLANT_SIGNALS = frozenset(SIGNALS)
 
 
 def reference_figure(result: Result) -> Figure:
