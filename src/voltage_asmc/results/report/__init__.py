@@ -19,7 +19,6 @@ figures, or ``--no-plots``) they are drawn in memory for the page.
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
 import yaml
@@ -161,12 +160,9 @@ def report_html(folder: str | Path, figures: bool = True) -> str:
 
 
 def _write(path: Path, html: str) -> None:
-    """Write a page atomically, as ASCII (characters beyond it as HTML references),
-    readable by everyone the umask allows (mkstemp makes files private)."""
+    """Write a page atomically, as ASCII (characters beyond it as HTML references,
+    so that the locale's encoding does not matter)."""
     atomic_write_text(path, html.encode("ascii", "xmlcharrefreplace").decode("ascii"))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(path, 0o666 & ~umask)
 
 
 def write_report(folder: str | Path, figures: bool = True) -> Path:
