@@ -6,7 +6,8 @@ sampled loop, ``simulate``.
 * :mod:`.options`: :class:`LoopOptions` (the ``simulation:`` section as one object);
 * :mod:`.loop`: :func:`run_loop`, the sampled loop, and its parts;
 * :mod:`.log`: the loop's preallocated log;
-* :mod:`.run`: :func:`simulate` (loop + metrics -> :class:`~voltage_asmc.results.Result`).
+* :mod:`.run`: :func:`simulate` (loop + metrics -> :class:`~voltage_asmc.results.Result`);
+* :mod:`.replay`: a saved result folder's animation again, without simulating.
 """
 
 from __future__ import annotations
