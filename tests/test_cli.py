@@ -37,6 +37,7 @@ def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tm
     assert sorted(p.name for p in out.iterdir()) == [
         "config.yaml",
         "metrics.json",
+        "report.html",  # the page to open first, here without figures
         "timeseries.csv",
         "timeseries.npz",
     ]

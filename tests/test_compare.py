@@ -93,7 +93,7 @@ def test_applied_voltage_within_40_volts(scara_compare, name):
 def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
     folder = scara_compare["folder"]
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        [*NAMES, "comparison.csv", "comparison.md", "figures"]
+        [*NAMES, "comparison.csv", "comparison.md", "figures", "report.html"]
     )
     overlays = sorted(p.name for p in (folder / "figures").iterdir())
     assert overlays == ["compare_disturbance.png", "compare_errors.png", "compare_voltages.png"]
@@ -103,6 +103,7 @@ def test_one_result_folder_per_controller_as_simulate_writes(scara_compare):
             "config.yaml",
             "figures",
             "metrics.json",
+            "report.html",
             "timeseries.csv",
             "timeseries.npz",
         ]

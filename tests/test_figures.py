@@ -365,6 +365,7 @@ def test_simulate_command_writes_figures_and_animation(tmp_path):
     assert sorted(p.name for p in (tmp_path / "c").iterdir()) == [
         "config.yaml",
         "metrics.json",
+        "report.html",
         "timeseries.csv",
         "timeseries.npz",
     ]

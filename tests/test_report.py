@@ -211,3 +211,30 @@ def test_report_without_figures(tmp_path):
     html = (write_report(folder, figures=False)).read_text()
     assert images_of(html) == [] and "--no-plots" in html
     assert images_of(report_html(folder))  # drawn when asked for
+
+
+# ------------------------------------------------------------------ written by the commands
+
+
+def test_simulate_compare_and_report_commands(tmp_path):
+    from voltage_asmc.cli import main
+
+    args = ["--set", "simulation.duration=0.3"]
+    config = str(ROOT / "configs/scara.yaml")
+    assert main(["simulate", config, *args, "--out", str(tmp_path / "a"), "--fps", "4"]) == 0
+    page = (tmp_path / "a" / "report.html").read_text()
+    assert 'href="animation.html"' in page and len(images_of(page)) == 7
+    assert main(["compare", config, *args, "--out", str(tmp_path / "c"), "--no-plots"]) == 0
+    for folder in ("c", "c/asmc", "c/smc", "c/dsmc"):
+        assert (tmp_path / folder / "report.html").is_file(), folder
+    assert images_of((tmp_path / "c" / "report.html").read_text()) == []  # --no-plots
+
+    (tmp_path / "a" / "report.html").unlink()
+    assert main(["report", str(tmp_path / "a")]) == 0
+    assert (tmp_path / "a" / "report.html").read_text() == page
+    # a comparison drawn without figures gets them drawn into its pages
+    assert main(["report", str(tmp_path / "c")]) == 0
+    drawn = [alt for _, alt in images_of((tmp_path / "c" / "report.html").read_text())]
+    assert drawn == ["compare_errors", "compare_voltages"]  # no disturbance in 0.3 s
+    assert len(images_of((tmp_path / "c" / "smc" / "report.html").read_text())) >= 4
+    assert main(["report", str(tmp_path / "missing")]) == 2

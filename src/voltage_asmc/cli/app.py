@@ -1,7 +1,7 @@
 """The ``voltage-asmc`` command line (typer).
 
-Commands: ``simulate``, ``compare``, ``sweep``, ``tune``, ``animate``, ``validate``,
-``robots`` (one module each, :mod:`.inspect` for the last three). A command parses
+Commands: ``simulate``, ``compare``, ``sweep``, ``tune``, ``report``, ``animate``,
+``validate``, ``robots`` (one module each, :mod:`.inspect` for the last three). A command parses
 its arguments, calls the Python API and prints. Bad input prints one paragraph
 naming the file and field and exits with code 2; a diverging simulation exits
 with code 3; nothing is written in either case.
@@ -20,6 +20,7 @@ from ..errors import VoltageAsmcError
 from .compare import compare
 from .console import err, out
 from .inspect import animate, robots, validate
+from .report import report
 from .simulate import simulate
 from .sweep import sweep
 from .tune import tune
@@ -31,7 +32,7 @@ app = typer.Typer(
     help="Voltage-level adaptive sliding-mode control of electrically driven robots.",
 )
 # in this order in --help
-for command in (simulate, compare, animate, validate, sweep, tune, robots):
+for command in (simulate, compare, report, animate, validate, sweep, tune, robots):
     app.command()(command)
 
 

@@ -31,7 +31,8 @@ def compare(
     no_plots: Annotated[bool, typer.Option("--no-plots", help="Do not write figures.")] = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
-    comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
+    comparison.csv, comparison.md and report.html, and print that table (Markdown,
+    on stdout)."""
     from ..results.figures import check_format
     from ..sim import load_config
     from ..studies.compare import (

@@ -27,7 +27,7 @@ def simulate(
     fps: FpsOption = 30.0,
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
-    metrics.json, figures/ and animation.html."""
+    metrics.json, figures/, animation.html and report.html (open it first)."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
     from ..sim import build, load_config

@@ -49,7 +49,8 @@ def sweep(
         ),
     ] = "rms_error_steady",
 ) -> None:
-    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
+    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png,
+    report.html."""
     from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
     from .progress import DelayedProgress
     from .tables import sweep_table
@@ -74,6 +75,6 @@ def sweep(
     print_wide(sweep_table(done))
     out.print(
         f"{done.total} runs ({done.skipped} already recorded): {done.ok} ok, {done.failed} "
-        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",
+        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png, report.html",
         soft_wrap=True,
     )

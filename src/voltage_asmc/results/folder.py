@@ -5,6 +5,7 @@ A run's folder (:func:`write_run`; :func:`write_run_folder`: all or nothing)::
     DIR/config.yaml, timeseries.npz, timeseries.csv, metrics.json   (Result.write)
     DIR/figures/        the run's figures (optional)
     DIR/animation.html  the 3-D animation (optional)
+    DIR/report.html     the page to open first (:mod:`.report`)
 """
 
 from __future__ import annotations
@@ -37,8 +38,9 @@ def write_run(
     fps: float | None = 30.0,
 ) -> None:
     """Write one run into the existing ``folder`` (not atomic by itself): the result
-    files, ``figures/`` in ``fmt`` (png | svg | pdf; ``None`` for none) and
-    ``animation.html`` at ``fps`` [1/s] (``None`` for none; it needs the run's ``robot``)."""
+    files, ``figures/`` in ``fmt`` (png | svg | pdf; ``None`` for none),
+    ``animation.html`` at ``fps`` [1/s] (``None`` for none; it needs the run's ``robot``)
+    and ``report.html`` (with the figures unless ``fmt`` is ``None``)."""
     result.write(folder)
     if fmt is not None:
         from .figures import write_figures
@@ -48,6 +50,9 @@ def write_run(
         from .animation import write_animation
 
         write_animation(result, folder / "animation.html", robot, fps)
+    from .report import write_report
+
+    write_report(folder, figures=fmt is not None)
 
 
 def write_run_folder(

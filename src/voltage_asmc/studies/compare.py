@@ -150,14 +150,15 @@ def write_comparison(
     title: str | None = None,
     fmt: str | None = "png",
 ) -> Path:
-    """Write every result folder, comparison.csv and comparison.md into ``folder``;
-    with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's figures in
-    ``<name>/figures/`` and the overlays of all runs in ``figures/``.
+    """Write every result folder, comparison.csv, comparison.md and report.html into
+    ``folder``; with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's
+    figures in ``<name>/figures/`` and the overlays of all runs in ``figures/``.
 
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``. Returns the resolved folder.
     """
     from ..results.figures import compare_figures
+    from ..results.report import write_report
 
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder) as tmp:
@@ -168,4 +169,6 @@ def write_comparison(
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
         (tmp / "comparison.md").write_text(markdown)
+        # each run's report is written with its folder
+        write_report(tmp, figures=fmt is not None, runs=False)
     return Path(folder).resolve()

@@ -115,7 +115,7 @@ def run_sweep(
 
     Writes ``sweep.csv`` (one row per run, appended as runs finish, sorted by
     run id at the end), ``sweep.yaml`` (what the sweep was), ``summary.md``,
-    ``summary.png`` and, with ``keep_timeseries``, ``runs/<run id>/``.
+    ``summary.png``, ``report.html`` and, with ``keep_timeseries``, ``runs/<run id>/``.
 
     Args:
         jobs: local worker processes (default: all cores); ignored with ``scheduler``.
@@ -164,6 +164,7 @@ def _run(
     progress: Callable[[int, int], None] | None,
     robot: Robot,
 ) -> SweepOutcome:
+    from ..results.report import write_report
     from .sweep_summary import summarize, write_summary
     from .sweep_table import SweepTable, header, record_row
 
@@ -189,6 +190,7 @@ def _run(
     rows = table.finish()  # sorted by run id, rewritten atomically
     stats = summarize(rows, sw.grid_keys, controller_type(sw.base_data), metric, joints)
     write_summary(out, stats, rows, sw, metric, joints, units)
+    write_report(out)
     ok = sum(r["status"] == "ok" for r in rows)
     return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)
 

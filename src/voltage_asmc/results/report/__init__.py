@@ -165,14 +165,15 @@ def _write(path: Path, html: str) -> None:
     atomic_write_text(path, html.encode("ascii", "xmlcharrefreplace").decode("ascii"))
 
 
-def write_report(folder: str | Path, figures: bool = True) -> Path:
-    """Write ``folder/report.html`` (and, for a comparison, each controller's); return it.
+def write_report(folder: str | Path, figures: bool = True, runs: bool = True) -> Path:
+    """Write ``folder/report.html`` (and, for a comparison, each controller's unless
+    ``runs`` is False); return it.
 
     Figures come from ``figures/`` or, if there are none, are drawn for the page;
     ``figures=False`` leaves them out (``--no-plots``).
     """
     folder = Path(folder)
-    if report_kind(folder) == "compare":
+    if runs and report_kind(folder) == "compare":
         for c in dict.fromkeys(r["controller"] for r in read_rows(folder / "comparison.csv")):
             _write(folder / c / REPORT, run_html(folder / c, figures))
     path = folder / REPORT
