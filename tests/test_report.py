@@ -238,3 +238,18 @@ def test_simulate_compare_and_report_commands(tmp_path):
     assert drawn == ["compare_errors", "compare_voltages"]  # no disturbance in 0.3 s
     assert len(images_of((tmp_path / "c" / "smc" / "report.html").read_text())) >= 4
     assert main(["report", str(tmp_path / "missing")]) == 2
+
+
+def test_sweep_writes_its_report(tmp_path):
+    from voltage_asmc.studies.sweep import run_sweep
+
+    spec = {
+        "base": str(ROOT / "configs/scara.yaml"),
+        "grid": {"simulation.duration": [0.2], "controller.type": ["asmc", "smc"]},
+    }
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(spec))
+    run_sweep(tmp_path / "s.yaml", tmp_path / "out", jobs=1)
+    html = (tmp_path / "out" / "report.html").read_text()
+    assert "Proposed ASMC" in html and "Conventional SMC, eq. (32)" in html
+    assert [alt for _, alt in images_of(html)] == ["summary"]
+    assert 'href="sweep.csv"' in html
