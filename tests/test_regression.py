@@ -10,14 +10,9 @@ re-pin them in the same commit and say why.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-import voltage_asmc as va
-
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 RTOL = 1e-9
 
 PINNED = {
@@ -41,11 +36,6 @@ PINNED_P_HAT_END = [
     [0.035656730987860846, -0.05268683555314726, -0.14203310763525898],
     [-0.21944277207078103, -0.23444722022965855, -0.2791036952756352],
 ]
-
-
-@pytest.fixture(scope="module")
-def scara_result():
-    return va.simulate(va.load_config(CONFIG))
 
 
 @pytest.mark.parametrize("name", sorted(PINNED))

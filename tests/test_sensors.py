@@ -19,8 +19,6 @@ Bounds checked:
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -34,7 +32,6 @@ from voltage_asmc.signals.sensors import (
     quantise,
 )
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 SCARA_TYPES = ["revolute", "revolute", "prismatic"]
 
 
@@ -156,7 +153,7 @@ def levant_error(Ts, L_factor=1.0, eps=0.0, substeps=1, seed=0):
     return np.abs(err[t > 4.0]).max(), L
 
 
-@pytest.mark.parametrize("Ts", [4e-3, 1e-3, 2.5e-4])
+@pytest.mark.parametrize("Ts", [4e-3, 1e-3, pytest.param(2.5e-4, marks=pytest.mark.slow)])
 def test_levant_accuracy_is_order_L_Ts_without_noise(Ts):
     err, L = levant_error(Ts)
     assert err <= 3.0 * L * Ts
@@ -164,6 +161,7 @@ def test_levant_accuracy_is_order_L_Ts_without_noise(Ts):
     assert 3.0 <= err / err4 <= 5.0  # first order in Ts
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("substeps", [4, 10])
 def test_levant_substeps_keep_order_L_Ts(substeps):
     """Substeps on the linearly interpolated samples: still O(L Ts), a smaller constant."""
@@ -173,6 +171,7 @@ def test_levant_substeps_keep_order_L_Ts(substeps):
     assert 3.0 <= err / err4 <= 5.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("eps", [1e-5, 1e-4, 1e-3])
 def test_levant_accuracy_is_order_sqrt_eps_L_with_noise(eps):
     Ts = 1e-4  # L Ts far below sqrt(eps L): the noise term dominates
@@ -192,14 +191,14 @@ def test_levant_is_exact_on_a_ramp_after_convergence():
 # ------------------------------------------------------------------ in the loop
 
 
-def test_default_sensors_are_ideal_and_not_logged():
-    cfg = va.load_config(CONFIG)
+def test_default_sensors_are_ideal_and_not_logged(scara_config):
+    cfg = va.load_config(scara_config)
     assert va.build(cfg).sensors is None
-    res = va.simulate(va.load_config(CONFIG, ["simulation.duration=0.05"]))
+    res = va.simulate(va.load_config(scara_config, ["simulation.duration=0.05"]))
     assert "q_meas" not in res.signals
 
 
-def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
+def test_controller_sees_the_measurements_and_metrics_use_the_true_q(scara_config):
     over = {
         "simulation.duration": 0.3,
         "sensors.counts_per_rev": 2000,
@@ -208,8 +207,8 @@ def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
         "sensors.velocity": "filtered",
         "sensors.seed": 4,
     }
-    res = va.simulate(va.load_config(CONFIG, over))
-    again = va.simulate(va.load_config(CONFIG, over))
+    res = va.simulate(va.load_config(scara_config, over))
+    again = va.simulate(va.load_config(scara_config, over))
     np.testing.assert_array_equal(res["q"], again["q"])  # seeded: the same run
     qm, q = res["q_meas"], res["q"]
     count = np.array([2 * np.pi / 2000, 2 * np.pi / 2000, 1e-4])
@@ -226,9 +225,9 @@ def test_controller_sees_the_measurements_and_metrics_use_the_true_q():
     assert res.units["q_dot_meas"] == ["rad/s", "rad/s", "m/s"]
 
 
-def test_levant_needs_its_lipschitz_constant():
+def test_levant_needs_its_lipschitz_constant(scara_config):
     with pytest.raises(ConfigError, match="levant_L"):
-        va.load_config(CONFIG, ["sensors.velocity=levant"])
+        va.load_config(scara_config, ["sensors.velocity=levant"])
     with pytest.raises(ConfigError) as info:
-        va.load_config(CONFIG, ["sensors.velocity=false"])
+        va.load_config(scara_config, ["sensors.velocity=false"])
     assert "sensors.velocity" in info.value.field
