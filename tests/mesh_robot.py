@@ -9,8 +9,6 @@ from pathlib import Path
 
 import voltage_asmc as va
 
-ROOT = Path(__file__).resolve().parents[1]
-
 #: link name -> (box size [m], box centre in the link frame [m], rgba)
 LINKS = {
     "base": ((0.24, 0.24, 0.30), (0.0, 0.0, 0.15), "0.4 0.4 0.45 1"),
@@ -81,11 +79,12 @@ def write_mesh_robot(folder: Path) -> Path:
     return path
 
 
-def mesh_robot_run(folder: Path, duration: float = 2.0):
-    """(result, robot) of the proposed controller on the arm of :func:`write_mesh_robot`."""
+def mesh_robot_run(folder: Path, config: Path, duration: float = 2.0):
+    """(result, robot) of the proposed controller on the arm of :func:`write_mesh_robot`,
+    with the motors, gains and reference of ``config`` (the SCARA's)."""
     urdf = write_mesh_robot(folder)
     cfg = va.load_config(
-        ROOT / "configs/scara.yaml",
+        config,
         [
             f"robot.urdf={urdf}",
             "robot.joints=[j1, j2]",

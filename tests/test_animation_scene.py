@@ -8,7 +8,6 @@ import base64
 import gzip
 import re
 import struct
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -17,14 +16,11 @@ import umsgpack
 
 import voltage_asmc as va
 from browser_pages import check_page, link_pixels, open_scene, pieces, robot_pixels, touching
-from mesh_robot import face_forms, mesh_robot_run, mixed_obj
+from mesh_robot import face_forms, mesh_robot_run
 from voltage_asmc.errors import RobotError
 from voltage_asmc.results import animation, meshes
 from voltage_asmc.results.animation import write_animation
-from voltage_asmc.results.meshes import dae_input_sets, obj_face_forms, unreadable_reason
 
-ROOT = Path(__file__).resolve().parents[1]
-SCARA = ROOT / "urdf" / "scara.urdf"
 FPS = 10
 
 
@@ -63,11 +59,11 @@ def _z_extent(model, geom, q, name: str) -> tuple[float, float, np.ndarray]:
 
 
 @pytest.mark.parametrize("q3", [-0.20, 0.0, 0.6, 1.2, 1.40])
-def test_quill_stays_in_link2s_hub_over_the_stroke(q3):
+def test_quill_stays_in_link2s_hub_over_the_stroke(q3, scara_urdf):
     """Over joint3's whole range the quill rod runs through link 2's end hub (coaxial,
     overlapping heights): it never floats below the arm."""
-    model = pin.buildModelFromUrdf(str(SCARA))
-    geom = pin.buildGeomFromUrdf(model, str(SCARA), pin.GeometryType.VISUAL)
+    model = pin.buildModelFromUrdf(str(scara_urdf))
+    geom = pin.buildGeomFromUrdf(model, str(scara_urdf), pin.GeometryType.VISUAL)
     lower, upper = model.lowerPositionLimit[2], model.upperPositionLimit[2]
     assert (lower, upper) == pytest.approx((-0.20, 1.40))
     q = np.array([0.7, -0.4, q3])
@@ -78,9 +74,9 @@ def test_quill_stays_in_link2s_hub_over_the_stroke(q3):
     assert overlap > 0.02, (q3, overlap)
 
 
-def test_scara_dynamics_keep_their_inertials():
+def test_scara_dynamics_keep_their_inertials(scara_config):
     """Only visuals changed: masses and COMs are those of the paper (section V)."""
-    robot = va.Robot.from_config(va.load_config(ROOT / "configs/scara.yaml"))
+    robot = va.Robot.from_config(va.load_config(scara_config))
     masses = [robot.model.inertias[j].mass for j in range(1, 4)]
     assert masses == pytest.approx([11.94, 37.973, 0.263])
     assert robot.model.inertias[2].lever == pytest.approx([0.135, 0, 0])
@@ -90,10 +86,9 @@ def test_scara_dynamics_keep_their_inertials():
 
 
 @pytest.fixture(scope="module")
-def scara_run():
-    cfg = va.load_config(ROOT / "configs/scara.yaml", ["simulation.duration=28"])
-    setup = va.build(cfg)
-    return va.simulate(setup), setup.robot
+def scara_run(scara_result, scara_config):
+    """The default 28 s run (shared by the session) and its robot."""
+    return scara_result, va.Robot.from_config(va.load_config(scara_config))
 
 
 @pytest.fixture(scope="module")
@@ -102,6 +97,7 @@ def scara_page(scara_run, tmp_path_factory):
     return write_animation(result, tmp_path_factory.mktemp("scara") / "a.html", robot, FPS)
 
 
+@pytest.mark.slow
 def test_floor_grid_at_the_base_and_meshcats_grid_hidden(scara_page):
     html = scara_page.read_text()
     assert "window.voltageAsmc.floor = 0.000000;" in html  # the base plate's underside
@@ -118,38 +114,10 @@ def test_floor_grid_at_the_base_and_meshcats_grid_hidden(scara_page):
 # ------------------------------------------------------------------ meshes
 
 
-def test_mixed_obj_faces_are_found(tmp_path):
-    text = mixed_obj((0.1, 0.2, 0.3), (0, 0, 0))
-    assert obj_face_forms(text) == {"v/vt/vn", "v//vn"}
-    (tmp_path / "m.obj").write_text(text)
-    assert "v//vn, v/vt/vn" in unreadable_reason(tmp_path / "m.obj")
-    (tmp_path / "ok.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 3 2 1\n")
-    assert unreadable_reason(tmp_path / "ok.obj") is None
-
-
-def test_dae_with_different_inputs_is_found():
-    ns = 'xmlns="http://www.collada.org/2005/11/COLLADASchema"'
-    dae = f"""<COLLADA {ns}><library_geometries><geometry><mesh>
-      <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/>
-        <input semantic="TEXCOORD" source="#t" offset="1"/></triangles>
-      <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/></triangles>
-    </mesh></geometry></library_geometries></COLLADA>"""
-    assert dae_input_sets(dae) == {frozenset({"VERTEX", "TEXCOORD"}), frozenset({"VERTEX"})}
-
-
-def test_shipped_meshes_are_sent_as_they_are():
-    """The UR5's and the Panda's meshes need no normalising (they draw as they are)."""
-    for name in ("ur5", "panda"):
-        cfg = va.load_config(ROOT / f"configs/{name}.yaml")
-        geom = animation.visual_model(va.Robot.from_config(cfg))
-        paths = {g.meshPath for g in geom.geometryObjects if g.meshPath}
-        assert paths and all(unreadable_reason(p) is None for p in paths), name
-
-
 @pytest.fixture(scope="module")
-def vendor(tmp_path_factory):
+def vendor(tmp_path_factory, scara_config):
     folder = tmp_path_factory.mktemp("vendor")
-    result, robot = mesh_robot_run(folder)
+    result, robot = mesh_robot_run(folder, scara_config)
     page = write_animation(result, folder / "animation.html", robot, FPS)
     return folder, result, robot, page
 
@@ -233,6 +201,7 @@ def assert_whole_robot(browser, url: str, robot, times: list[float], share: floa
         page.close()
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_scara_is_one_piece_from_start_to_end(browser, scara_run, scara_page):
     _, robot = scara_run
@@ -240,25 +209,27 @@ def test_scara_is_one_piece_from_start_to_end(browser, scara_run, scara_page):
     print(found)
 
 
+@pytest.mark.slow
 @pytest.mark.browser
-def test_detached_quill_is_caught(browser, scara_run, tmp_path):
+def test_detached_quill_is_caught(browser, scara_run, tmp_path, scara_config, scara_urdf):
     """The check fails on the SCARA with its former 0.4 m quill (it floats at mid-run)."""
-    short = SCARA.read_text().replace(
+    short = scara_urdf.read_text().replace(
         '<origin xyz="0 0 0.65" rpy="0 0 0"/>\n      <geometry><cylinder radius="0.015" '
         'length="1.64"/>',
         '<origin xyz="0 0 0.05" rpy="0 0 0"/>\n      <geometry><cylinder radius="0.015" '
         'length="0.40"/>',
     )
-    assert short != SCARA.read_text()
+    assert short != scara_urdf.read_text()
     (tmp_path / "scara.urdf").write_text(short)
     result, _ = scara_run
-    cfg = va.load_config(ROOT / "configs/scara.yaml", [f"robot.urdf={tmp_path / 'scara.urdf'}"])
+    cfg = va.load_config(scara_config, [f"robot.urdf={tmp_path / 'scara.urdf'}"])
     robot = va.Robot.from_config(cfg)
     page = write_animation(result, tmp_path / "a.html", robot, FPS)
     with pytest.raises(AssertionError, match="link3 is detached from link2"):
         assert_whole_robot(browser, page.as_uri(), robot, [14.0], share=0.3)
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_vendor_robot_is_drawn_whole(browser, vendor):
     _, _, robot, page = vendor

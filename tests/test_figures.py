@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -18,7 +16,6 @@ from voltage_asmc.results.figures import (
     write_figures,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
 # 1.5 s of the paper's SCARA with the disturbance pulse moved into the run.
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
 # 3.5 s with a steady window (t >= 1 s) that holds the pulse (2 s to 2.5 s) and quiet time.
@@ -75,13 +72,13 @@ ASMC_FIGURES = [
 
 
 @pytest.fixture(scope="module")
-def scara():
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", SHORT))
+def scara(scara_config):
+    return va.simulate(va.load_config(scara_config, SHORT))
 
 
 @pytest.fixture(scope="module")
-def steady():
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", STEADY))
+def steady(scara_config):
+    return va.simulate(va.load_config(scara_config, STEADY))
 
 
 @pytest.fixture(scope="module")
@@ -190,8 +187,8 @@ def test_voltage_axes_follow_the_signals(steady, steady_figs):
     assert "no saturation" in caption(fig) and "40 V is not drawn" in caption(fig)
 
 
-def test_saturated_voltages_show_the_command_where_it_differs():
-    sat = va.simulate(va.load_config(ROOT / "configs/scara.yaml", [*SHORT, "motors.U_max=6"]))
+def test_saturated_voltages_show_the_command_where_it_differs(scara_config):
+    sat = va.simulate(va.load_config(scara_config, [*SHORT, "motors.U_max=6"]))
     assert np.any(sat["U_cmd"] != sat["U"])
     fig = result_figures(sat)["voltages"]
     assert legend_texts(fig) == ["$U$ applied", r"$U_{cmd}$ where $\neq U$", r"$\pm U_{max}$"]
@@ -229,6 +226,7 @@ def test_each_joint_has_its_own_line_style(steady_figs):
     assert checked >= 8
 
 
+@pytest.mark.slow
 def test_legends_lie_outside_the_data_and_inside_the_figure(steady_figs):
     for name, fig in steady_figs.items():
         renderer = rendered(fig)
@@ -245,6 +243,7 @@ def test_legends_lie_outside_the_data_and_inside_the_figure(steady_figs):
                 )
 
 
+@pytest.mark.slow
 def test_write_figures_writes_every_file(scara, tmp_path):
     paths = write_figures(scara, tmp_path / "figures")
     assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == sorted(
@@ -262,7 +261,7 @@ def test_short_run_without_steady_window_has_whole_run_and_zoom(scara):
     assert titles == ["Whole run", "Disturbance, 0.25 s to 1.5 s"]
 
 
-@pytest.mark.parametrize("fmt", ["svg", "pdf"])
+@pytest.mark.parametrize("fmt", ["svg", pytest.param("pdf", marks=pytest.mark.slow)])
 def test_vector_formats(scara, tmp_path, fmt):
     figs = result_figures(scara)
     (path,) = save_figures({"voltages": figs["voltages"]}, tmp_path, fmt).values()
@@ -327,9 +326,9 @@ class _PIForFigures(Controller):
         return self._log
 
 
-def test_other_controller_gets_its_own_states():
+def test_other_controller_gets_its_own_states(scara_config):
     cfg = va.load_config(
-        ROOT / "configs/scara.yaml",
+        scara_config,
         ["simulation.duration=0.3", "controller={type: test_pi_figures}"],
     )
     result = va.simulate(cfg)
@@ -352,10 +351,11 @@ def test_other_controller_gets_its_own_states():
 # ------------------------------------------------------------------ simulate writes them
 
 
-def test_simulate_command_writes_figures_and_animation(tmp_path):
+@pytest.mark.slow
+def test_simulate_command_writes_figures_and_animation(tmp_path, scara_config):
     from voltage_asmc.cli import main
 
-    args = ["simulate", str(ROOT / "configs/scara.yaml"), "--set", "simulation.duration=0.5"]
+    args = ["simulate", str(scara_config), "--set", "simulation.duration=0.5"]
     assert main([*args, "--out", str(tmp_path / "a"), "--fps", "4", "--format", "svg"]) == 0
     figs = sorted(p.name for p in (tmp_path / "a" / "figures").iterdir())
     assert figs == sorted(f"{n}.svg" for n in ASMC_FIGURES)

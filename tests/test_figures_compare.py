@@ -36,27 +36,28 @@ def titles(fig) -> list[str]:
     return [ax.get_title("left") for ax in fig.axes]
 
 
-def run(*overrides: str) -> va.Result:
-    return va.simulate(va.load_config(ROOT / "configs/scara.yaml", [*SHORT, *overrides]))
+def run(config: Path, *overrides: str) -> va.Result:
+    """The short SCARA run of ``config`` with ``overrides``."""
+    return va.simulate(va.load_config(config, [*SHORT, *overrides]))
 
 
 @pytest.fixture(scope="module")
-def scara():
-    return run()
+def scara(scara_config):
+    return run(scara_config)
 
 
 @pytest.fixture(scope="module")
-def scara_slow():
-    return run("controller.lambda=5")
+def scara_slow(scara_config):
+    return run(scara_config, "controller.lambda=5")
 
 
 @pytest.fixture(scope="module")
-def paper_runs(scara):
+def paper_runs(scara, scara_config):
     """The paper's three controllers on the short SCARA run (same order as compare)."""
     return {
         "asmc": scara,
-        "smc": run("controller={type: smc}"),
-        "dsmc": run("controller={type: dsmc}"),
+        "smc": run(scara_config, "controller={type: smc}"),
+        "dsmc": run(scara_config, "controller={type: dsmc}"),
     }
 
 
@@ -94,8 +95,9 @@ def test_first_run_is_drawn_on_top(scara, scara_slow):
             assert first.get_zorder() > second.get_zorder()
 
 
-def test_compare_errors_has_a_steady_state_column():
-    a, b = run("metrics.steady_after=0.2"), run("metrics.steady_after=0.2", "controller.lambda=5")
+def test_compare_errors_has_a_steady_state_column(scara_config):
+    a = run(scara_config, "metrics.steady_after=0.2")
+    b = run(scara_config, "metrics.steady_after=0.2", "controller.lambda=5")
     fig = overlay_figures({"asmc": a, "asmc lambda=5": b})["compare_errors"]
     assert len(fig.axes) == 6
     left, right = fig.axes[0], fig.axes[1]
@@ -136,9 +138,9 @@ def test_disturbance_window_brackets_the_pulse(scara):
     assert (t0, t1) == pytest.approx((0.25, 1.5))  # pulse 0.5 <= t < 1.0, pad 0.25
 
 
-def test_no_disturbance_no_zoom():
+def test_no_disturbance_no_zoom(scara_config):
     quiet = va.simulate(
-        va.load_config(ROOT / "configs/scara.yaml", ["simulation.duration=0.3", "disturbance=none"])
+        va.load_config(scara_config, ["simulation.duration=0.3", "disturbance=none"])
     )
     assert disturbance_window(quiet) is None
     assert list(overlay_figures({"a": quiet, "b": quiet})) == ["compare_errors", "compare_voltages"]
@@ -146,6 +148,7 @@ def test_no_disturbance_no_zoom():
     assert titles_ == ["Whole run", ""]
 
 
+@pytest.mark.slow
 def test_compare_figures_writes_files(scara, scara_slow, tmp_path):
     paths = compare_figures({"asmc": scara, "asmc lambda=5": scara_slow}, tmp_path / "figs", "svg")
     assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == [
@@ -156,8 +159,8 @@ def test_compare_figures_writes_files(scara, scara_slow, tmp_path):
     assert all(p.stat().st_size > 5000 for p in paths.values())
 
 
-def test_compare_refuses_different_robots(scara):
-    ur5 = va.simulate(va.load_config(ROOT / "configs/ur5.yaml", ["simulation.duration=0.05"]))
+def test_compare_refuses_different_robots(scara, ur5_config):
+    ur5 = va.simulate(va.load_config(ur5_config, ["simulation.duration=0.05"]))
     with pytest.raises(ValueError, match="joints"):
         overlay_figures({"scara": scara, "ur5": ur5})
 
@@ -176,6 +179,7 @@ def test_shipped_configs_are_found():
     assert {"scara.yaml", "ur5.yaml", "panda.yaml", "scara-payload.yaml"} <= set(SHIPPED)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config", SHIPPED)
 def test_no_matplotlib_warning(config, tmp_path):
     """Every figure of a shipped config builds and is written without any warning

@@ -18,12 +18,14 @@ from voltage_asmc.results.report import report_html, report_kind, write_report
 from voltage_asmc.results.report.ranking import ranks
 from voltage_asmc.studies.sweep_summary import GroupStats, write_summary
 
-ROOT = Path(__file__).resolve().parents[1]
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
 
 
-def _run(folder: Path, *overrides: str, fmt: str | None = "png", html: bool = True) -> va.Result:
-    cfg = va.load_config(ROOT / "configs/scara.yaml", [*SHORT, *overrides])
+def _run(
+    config: Path, folder: Path, *overrides: str, fmt: str | None = "png", html: bool = True
+) -> va.Result:
+    """Run the short SCARA of ``config`` and write its folder as simulate does."""
+    cfg = va.load_config(config, [*SHORT, *overrides])
     setup = va.build(cfg)
     result = va.simulate(setup)
     result.metrics["joint_units"] = result.units["q"]
@@ -36,18 +38,18 @@ def _run(folder: Path, *overrides: str, fmt: str | None = "png", html: bool = Tr
 
 
 @pytest.fixture(scope="module")
-def run_dir(tmp_path_factory):
+def run_dir(tmp_path_factory, scara_config):
     folder = tmp_path_factory.mktemp("report") / "run"
-    _run(folder)
+    _run(scara_config, folder)
     write_report(folder)
     return folder
 
 
 @pytest.fixture(scope="module")
-def compare_dir(tmp_path_factory):
+def compare_dir(tmp_path_factory, scara_config):
     from voltage_asmc.studies.compare import run_comparison, write_comparison
 
-    cfg = va.load_config(ROOT / "configs/scara.yaml", SHORT)
+    cfg = va.load_config(scara_config, SHORT)
     results = run_comparison(cfg, ["asmc", "smc", "dsmc"])
     folder = write_comparison(results, tmp_path_factory.mktemp("report") / "cmp", fmt="png")
     write_report(folder)
@@ -58,6 +60,7 @@ def images_of(html: str) -> list[str]:
     return re.findall(r'<img src="([^"]+)" alt="([^"]+)"', html)
 
 
+@pytest.mark.slow
 def test_run_report_says_what_was_run(run_dir):
     html = (run_dir / "report.html").read_text()
     assert "<title>Proposed ASMC on scara</title>" in html
@@ -83,10 +86,11 @@ def test_run_report_says_what_was_run(run_dir):
     ]
 
 
-def test_report_without_figure_files_draws_them(tmp_path):
+@pytest.mark.slow
+def test_report_without_figure_files_draws_them(tmp_path, scara_config):
     """--format pdf (or --no-plots): the page draws its figures in memory."""
     folder = tmp_path / "run"
-    _run(folder, "simulation.duration=0.3", fmt="pdf", html=False)
+    _run(scara_config, folder, "simulation.duration=0.3", fmt="pdf", html=False)
     html = report_html(folder)
     names = [alt for _, alt in images_of(html)]
     assert "errors" in names and "legendre" in names
@@ -96,13 +100,15 @@ def test_report_without_figure_files_draws_them(tmp_path):
     assert {p.suffix for p in (folder / "figures").iterdir()} == {".pdf"}
 
 
-def test_svg_figures_are_embedded(tmp_path):
+@pytest.mark.slow
+def test_svg_figures_are_embedded(tmp_path, scara_config):
     folder = tmp_path / "run"
-    _run(folder, "simulation.duration=0.3", fmt="svg", html=False)
+    _run(scara_config, folder, "simulation.duration=0.3", fmt="svg", html=False)
     srcs = [src for src, _ in images_of(report_html(folder))]
     assert srcs and all(s.startswith("data:image/svg+xml;base64,") for s in srcs)
 
 
+@pytest.mark.slow
 def test_compare_report_ranks_the_controllers(compare_dir):
     html = (compare_dir / "report.html").read_text()
     assert report_kind(compare_dir) == "compare"
@@ -134,10 +140,10 @@ def test_ranks_share_ties():
     assert r[("j", "chattering")] == {"a": 1, "b": 1, "c": 3}
 
 
-def test_sweep_report(tmp_path):
+def test_sweep_report(tmp_path, root):
     from voltage_asmc.studies.sweep import load_sweep
 
-    sw = load_sweep(ROOT / "configs/sweep-disturbance.yaml")
+    sw = load_sweep(root / "configs/sweep-disturbance.yaml")
     joints, units = ["joint1", "joint2", "joint3"], ["rad", "rad", "m"]
     stats = [
         GroupStats(c, {"disturbance.amplitude": "2"}, 1, 0, np.full((1, 3), 1e-4))
@@ -182,6 +188,7 @@ def open_report(browser, path: Path) -> dict:
         page.close()
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_reports_load_cleanly_in_chromium(browser, run_dir, compare_dir):
     for path in (
@@ -195,6 +202,7 @@ def test_reports_load_cleanly_in_chromium(browser, run_dir, compare_dir):
         assert found["images"] and all(ok and width > 500 for _, ok, width in found["images"])
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_broken_image_is_caught(browser, run_dir, tmp_path):
     html = (run_dir / "report.html").read_text()
@@ -205,9 +213,10 @@ def test_broken_image_is_caught(browser, run_dir, tmp_path):
     assert not all(ok and width > 0 for _, ok, width in found["images"])
 
 
-def test_report_without_figures(tmp_path):
+@pytest.mark.slow
+def test_report_without_figures(tmp_path, scara_config):
     folder = tmp_path / "run"
-    _run(folder, "simulation.duration=0.3", fmt=None, html=False)
+    _run(scara_config, folder, "simulation.duration=0.3", fmt=None, html=False)
     html = (write_report(folder, figures=False)).read_text()
     assert images_of(html) == [] and "--no-plots" in html
     assert images_of(report_html(folder))  # drawn when asked for
@@ -216,11 +225,12 @@ def test_report_without_figures(tmp_path):
 # ------------------------------------------------------------------ written by the commands
 
 
-def test_simulate_compare_and_report_commands(tmp_path):
+@pytest.mark.slow
+def test_simulate_compare_and_report_commands(tmp_path, scara_config):
     from voltage_asmc.cli import main
 
     args = ["--set", "simulation.duration=0.3"]
-    config = str(ROOT / "configs/scara.yaml")
+    config = str(scara_config)
     assert main(["simulate", config, *args, "--out", str(tmp_path / "a"), "--fps", "4"]) == 0
     page = (tmp_path / "a" / "report.html").read_text()
     assert 'href="animation.html"' in page and len(images_of(page)) == 7
@@ -240,11 +250,11 @@ def test_simulate_compare_and_report_commands(tmp_path):
     assert main(["report", str(tmp_path / "missing")]) == 2
 
 
-def test_sweep_writes_its_report(tmp_path):
+def test_sweep_writes_its_report(tmp_path, scara_config):
     from voltage_asmc.studies.sweep import run_sweep
 
     spec = {
-        "base": str(ROOT / "configs/scara.yaml"),
+        "base": str(scara_config),
         "grid": {"simulation.duration": [0.2], "controller.type": ["asmc", "smc"]},
     }
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(spec))

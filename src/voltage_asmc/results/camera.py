@@ -73,7 +73,8 @@ def camera_pose(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def nice_step(length: float) -> float:
-    """A round grid spacing [m] giving about ten cells over ``length``."""
+    """A round grid spacing [m]: the smallest 1, 2, 2.5 or 5 x 10^k that is at least
+    ``length`` / 10 (at most ten cells over ``length``)."""
     raw = max(length, 1e-3) / 10
     power = 10 ** math.floor(math.log10(raw))
     for factor in (1, 2, 2.5, 5, 10):
