@@ -27,7 +27,7 @@ MIN_QUIET_SHARE = 0.25
 
 
 def disturbance_window(result: Result, pad: float | None = None) -> tuple[float, float] | None:
-    """[t0, t1] [s]: the span where d != 0 widened by ``pad`` before and 2 ``pad``
+    """(t0, t1) [s]: the span where d != 0 widened by ``pad`` before and 2 ``pad``
     after (default pad: half the span), clipped to the run; None if d = 0 throughout."""
     on = disturbance_on(result)
     if on is None:
@@ -39,7 +39,7 @@ def disturbance_window(result: Result, pad: float | None = None) -> tuple[float,
 
 
 def disturbance_on(result: Result) -> tuple[float, float] | None:
-    """[a, b] [s]: from the first sample with d != 0 to the first sample after the
+    """(a, b) [s]: from the first sample with d != 0 to the first sample after the
     last one; None if d = 0 throughout."""
     on = np.flatnonzero(np.any(result["d"] != 0, axis=1))
     if len(on) == 0:
@@ -57,7 +57,7 @@ def unit_groups(result: Result, signal: str = "q") -> list[tuple[str, list[int]]
 
 @dataclass
 class View:
-    """One time window of the errors: [t0, t1] [s]; ``quiet``: samples that set the scale."""
+    """One time window of the errors, from t0 to t1 [s]; ``quiet``: samples that set the scale."""
 
     title: str
     t0: float
