@@ -39,3 +39,14 @@ def scara_result(scara_config):
     import voltage_asmc as va
 
     return va.simulate(va.load_config(scara_config))
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """One headless Debian chromium for every browser test (skipped without it)."""
+    from browser_pages import CHROMIUM, chromium_context
+
+    if not CHROMIUM.exists():
+        pytest.skip("Debian chromium is not installed (.ci/run installs it with apt-get)")
+    with chromium_context() as context:
+        yield context

@@ -37,7 +37,8 @@ def compare(
     force: ForceOption = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
-    comparison.csv and comparison.md, and print that table (Markdown, on stdout)."""
+    comparison.csv, comparison.md and report.html, and print that table (Markdown,
+    on stdout)."""
     from ..results.figures import check_format
     from ..results.outputs import check_output
     from ..sim import load_config

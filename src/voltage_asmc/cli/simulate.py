@@ -33,7 +33,7 @@ def simulate(
     force: ForceOption = False,
 ) -> None:
     """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
-    metrics.json, figures/ and animation.html."""
+    metrics.json, figures/, animation.html and report.html (open it first)."""
     from ..results.figures import check_format
     from ..results.folder import output_dir, write_run_folder
     from ..results.outputs import check_output
