@@ -336,3 +336,22 @@ def test_huge_values_give_bounded_messages(value, field, capfd):
     code, out, err = run(["validate", SCARA, "--set", value], capfd)
     assert_refused(code, out, err, field)
     assert len(err) < 800
+
+
+@pytest.mark.parametrize(
+    "sets",
+    [
+        ["motors.U_max=1e308"],
+        ["controller={type: smc}", "controllers.smc.gamma=1e308"],
+        ["initial.q_dot=[0, 0, 1e-300]"],
+    ],
+)
+def test_extreme_runs_draw_their_figures(sets, tmp_path, capfd):
+    """The figures of a run with extreme voltages are drawn (the axes clip, they do not
+    break)."""
+    target = tmp_path / "out"
+    code, _, err = run(
+        ["simulate", SCARA, *overrides([*SHORT, *sets]), "--out", target, "--no-html"], capfd
+    )
+    assert code == 0 and "Traceback" not in err, err
+    assert (target / "figures" / "voltages.png").stat().st_size > 1000

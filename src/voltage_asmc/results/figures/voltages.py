@@ -70,9 +70,13 @@ def _joint_axis(ax, result: Result, i: int, limit: float | None) -> dict:
         plot(ax, t, U, color=COLORS[0], lw=1.0, zorder=2.2)
     other = differs(U, U_cmd)
     shown = np.where(other, U_cmd, np.nan)
-    if other.any():
-        plot(ax, t, shown, color=COLORS[1], ls="--", lw=0.8, zorder=2.4)
     bottom, top, near = limits(U, shown, limit)
+    if other.any():
+        # drawn within a million spans of the axis (a spike still leaves it nearly
+        # vertically): a U_cmd of 1e308 would break the axis transforms
+        span = top - bottom
+        drawn = np.clip(shown, bottom - 1e6 * span, top + 1e6 * span)
+        plot(ax, t, drawn, color=COLORS[1], ls="--", lw=0.8, zorder=2.4)
     if near:
         for y in (-limit, limit):
             ax.axhline(y, color="0.35", lw=0.7, ls=":", zorder=1.0)
