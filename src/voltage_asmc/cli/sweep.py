@@ -10,6 +10,14 @@ import typer
 from .console import err, out, print_wide
 from .options import SetOption
 
+_Resume = Annotated[
+    bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
+]
+_RetryFailed = Annotated[
+    bool,
+    typer.Option("--retry-failed", metavar="", help="With --resume: run the failed runs again."),
+]
+
 
 def sweep(
     sweep_file: Annotated[
@@ -33,15 +41,8 @@ def sweep(
             help="Run on a Dask distributed cluster (tcp://host:8786).",
         ),
     ] = None,
-    resume: Annotated[
-        bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
-    ] = False,
-    retry_failed: Annotated[
-        bool,
-        typer.Option(
-            "--retry-failed", metavar="", help="With --resume: run the failed runs again."
-        ),
-    ] = False,
+    resume: _Resume = False,
+    retry_failed: _RetryFailed = False,
     out_dir: Annotated[
         Path | None,
         typer.Option(
