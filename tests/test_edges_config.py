@@ -56,6 +56,7 @@ def test_the_corpus_holds_every_section():
     assert len(FLOATS) >= 70 and len(INTS) >= 8 and len(LISTS) >= 40
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("value", [".inf", "-.inf", ".nan", "[1, .nan, 1]"])
 @pytest.mark.parametrize("field, base, pre", FLOATS, ids=_ids(FLOATS))
 def test_non_finite_is_refused_by_validate_and_simulate(field, base, pre, value, tmp_path, capfd):
@@ -85,11 +86,19 @@ def test_a_boolean_in_a_list_is_named_by_its_index(field, base, pre, capfd):
     assert "not a boolean" in err
 
 
-@pytest.mark.parametrize("value", ["2.5", "1e308", "[1, 2]", str(10**30)])
-@pytest.mark.parametrize("field, base, pre", INTS, ids=_ids(INTS))
+# 10**30 only where the field has an upper bound: a seed is unbounded (numpy takes any size)
+INT_CASES = [
+    (*case, value)
+    for case in INTS
+    for value in ["2.5", "1e308", "[1, 2]", str(10**30)]
+    if value != str(10**30) or case[0] in BOUNDED_INTS
+]
+
+
+@pytest.mark.parametrize(
+    "field, base, pre, value", INT_CASES, ids=[f"{c[0]}={c[3]}" for c in INT_CASES]
+)
 def test_integers_are_whole_and_bounded(field, base, pre, value, capfd):
-    if value == str(10**30) and field not in BOUNDED_INTS:
-        pytest.skip("an unbounded integer (a seed): numpy takes any size")
     code, out, err = run(["validate", base, *overrides([*pre, f"{field}={value}"])], capfd)
     assert_refused(code, out, err, field)
 
@@ -338,6 +347,7 @@ def test_huge_values_give_bounded_messages(value, field, capfd):
     assert len(err) < 800
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "sets",
     [

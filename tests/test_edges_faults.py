@@ -42,6 +42,7 @@ def _tasks(n: int, killer: int) -> list[Task]:
     ]
 
 
+@pytest.mark.slow
 def test_a_run_that_kills_its_worker_is_recorded_and_the_others_complete():
     records = {r.run_id: r for r in run_tasks(_tasks(6, killer=2), jobs=2)}
     assert sorted(records) == list(range(6))

@@ -147,6 +147,7 @@ def test_a_sweep_resumes_its_own_folder_and_refuses_another_result(configs, tmp_
     assert run([*_command("sweep", configs, sweep_dir), "--resume"], capfd)[0] == 0
 
 
+@pytest.mark.slow
 def test_two_runs_into_one_folder_end_cleanly(configs, tmp_path):
     """Both write the same --out at once: each completes or says why it did not;
     no traceback, and no temporary left beside the folder."""
