@@ -50,6 +50,7 @@ from ..errors import ConfigError, VoltageAsmcError
 from ..model.robot import Robot
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
+from ..results.outputs import OutputError, check_output, read_manifest, write_manifest
 from ..sim import config_from_dict
 from .engine import Task, cached_robot, cluster, run_data, run_tasks
 from .sweep_spec import Distribution, Run, Sweep, draw_samples, load_sweep
@@ -110,17 +111,19 @@ def run_sweep(
     keep_timeseries: bool = False,
     metric: str = "rms_error_steady",
     progress: Callable[[int, int], None] | None = None,
+    retry_failed: bool = False,
 ) -> SweepOutcome:
     """Run every run of a sweep not yet recorded in ``out_dir/sweep.csv``.
 
     Writes ``sweep.csv`` (one row per run, appended as runs finish, sorted by
     run id at the end), ``sweep.yaml`` (what the sweep was), ``summary.md``,
-    ``summary.png`` and, with ``keep_timeseries``, ``runs/<run id>/``.
+    ``summary.png``, ``report.html`` and, with ``keep_timeseries``, ``runs/<run id>/``.
 
     Args:
         jobs: local worker processes (default: all cores); ignored with ``scheduler``.
         scheduler: address of a Dask distributed scheduler, e.g. ``tcp://host:8786``.
         resume: skip the runs already in ``sweep.csv`` (else an existing one is an error).
+        retry_failed: with ``resume``, run the runs recorded as failed again.
         metric: metric of the summary (a key of :data:`voltage_asmc.results.metrics.METRICS`).
         progress: ``progress(runs recorded, runs in the sweep)``.
 
@@ -129,12 +132,17 @@ def run_sweep(
             another sweep (or this one, without ``resume``).
     """
     check_metric(metric)
+    if retry_failed and not resume:
+        raise ConfigError("--retry-failed goes with --resume (it re-runs a sweep's failed runs)",
+                          "--retry-failed")  # fmt: skip
     sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     out = Path(out_dir).resolve() if out_dir is not None else sw.default_out()
+    _check_out(out)  # before anything runs
     # the base config must be valid by itself: it fixes the joints (the CSV columns)
     robot = cached_robot(config_from_dict(sw.base_data, sw.base))
     with cluster(scheduler) as client:  # reach the cluster before anything is written
-        return _run(sw, out, client, jobs, resume, keep_timeseries, metric, progress, robot)
+        how = (resume, retry_failed, keep_timeseries)
+        return _run(sw, out, client, jobs, how, metric, progress, robot)
 
 
 def _tasks(sw: Sweep, out: Path, done: set[int], keep_timeseries: bool) -> list[Task]:
@@ -158,20 +166,21 @@ def _run(
     out: Path,
     client,
     jobs: int | None,
-    resume: bool,
-    keep_timeseries: bool,
+    how: tuple[bool, bool, bool],
     metric: str,
     progress: Callable[[int, int], None] | None,
     robot: Robot,
 ) -> SweepOutcome:
+    from ..results.report import write_report
     from .sweep_summary import summarize, write_summary
     from .sweep_table import SweepTable, header, record_row
 
     joints, units = robot.names, [j.unit for j in robot.joints]
     columns = header(sw.keys, joints)
     out.mkdir(parents=True, exist_ok=True)
+    resume, retry_failed, keep_timeseries = how  # --resume, --retry-failed, --keep-timeseries
     _claim(out, sw, resume)
-    table = SweepTable.open(out / "sweep.csv", columns, resume=resume)
+    table = SweepTable.open(out / "sweep.csv", columns, resume=resume, retry_failed=retry_failed)
     done = table.recorded_ids()
     tasks = _tasks(sw, out, done, keep_timeseries)
     values = {run.run_id: run.values for run in sw.runs}
@@ -189,8 +198,22 @@ def _run(
     rows = table.finish()  # sorted by run id, rewritten atomically
     stats = summarize(rows, sw.grid_keys, controller_type(sw.base_data), metric, joints)
     write_summary(out, stats, rows, sw, metric, joints, units)
+    write_report(out)
     ok = sum(r["status"] == "ok" for r in rows)
     return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)
+
+
+def _check_out(out: Path) -> None:
+    """DIR may be new, empty or a previous sweep (``--resume`` decides, :func:`_claim`);
+    never a file, a folder of other files or another kind of result."""
+    check_output(out, "sweep", force=True)
+    if out.is_dir() and any(out.iterdir()):
+        found = read_manifest(out)
+        kind = (found or {}).get("kind", "voltage-asmc")
+        if kind != "sweep" and not (out / "sweep.yaml").is_file():
+            raise OutputError(
+                f"{out} holds a previous {kind} result, not a sweep; choose another --out"
+            )
 
 
 def _claim(out: Path, sw: Sweep, resume: bool) -> None:
@@ -213,3 +236,4 @@ def _claim(out: Path, sw: Sweep, resume: bool) -> None:
             )
         return
     atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
+    write_manifest(out, "sweep")
