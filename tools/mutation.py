@@ -160,13 +160,13 @@ def prepare_workspace(module: str, fresh: bool) -> Path:
 
 def _drop_stale_copies(ws: Path, module: str) -> None:
     """mutmut copies the unmutated sources once; drop copies that differ from the tree
-    (another branch, an edit) so that it copies them again."""
+    (another branch, an edit) so that it copies them again, and copies of removed files."""
     copy_root = ws / "mutants"
     mutated = module_path(module)
-    for source in (ROOT / "src").rglob("*.py"):
-        rel = source.relative_to(ROOT).as_posix()
-        copy = copy_root / rel
-        if rel != mutated and copy.exists() and copy.read_bytes() != source.read_bytes():
+    for copy in (copy_root / "src").rglob("*.py"):
+        rel = copy.relative_to(copy_root).as_posix()
+        source = ROOT / rel
+        if rel != mutated and (not source.exists() or copy.read_bytes() != source.read_bytes()):
             copy.unlink()
 
 
