@@ -246,3 +246,24 @@ def test_a_clashing_state_stops_the_run_at_the_sample_it_first_appears():
     with pytest.raises(SimulationError, match="state 'a' clashes") as info:
         run_loop(Coupled(), LateState(ControllerParams(), ctx), TRAJ, D, ctx.U_max, X0, opts)
     assert info.value.time == pytest.approx(3 * TS, abs=1e-15)
+
+
+class Note:
+    def __init__(self, time):
+        self.time = time
+
+    def apply(self):
+        pass
+
+    def undo(self):
+        pass
+
+
+def test_a_late_plant_change_keeps_its_own_sample():
+    """ceil(t / Ts): a change at 0.2 s with Ts = 1 ms comes at sample 200, one at 1e308 s
+    never within a run."""
+    from voltage_asmc.sim.loop import EventSchedule
+
+    assert EventSchedule([Note(0.2)], 1e-3).next_sample == 200
+    assert EventSchedule([Note(123456.789)], 1e-3).next_sample == 123456789
+    assert EventSchedule([Note(1e308)], 1e-3).next_sample > 10**15
