@@ -1,5 +1,5 @@
 # The paper's Section V on the shipped SCARA (../urdf/scara.urdf).
-# Equation numbers refer to the paper; see README for the defaults it leaves open.
+# Equation numbers refer to the paper; its misprints and open defaults: docs/errata.md.
 robot:
   urdf: ../urdf/scara.urdf        # m1 = 11.94 kg, a1 = 0.33 m, m2 = 37.973 kg, a2 = 0.27 m, m3 = 0.263 kg
   joints: [joint1, joint2, joint3]
@@ -13,11 +13,11 @@ motors:                           # eqs. (2)-(3), the same motor on every joint
   r: 0.01                         # gear ratio [-]
   U_max: 40.0                     # |U| <= 40 V
 
-controller:                       # eqs. (9), (12), (14)-(18), (25), (27), (29), erratum 2
+controller:                       # eqs. (9), (12), (14)-(18), (25), (27), (29)
   type: asmc
   lambda: 10.0                    # eq. (9)
   eta: 0.001                      # eq. (29)
-  theta: 750.0                    # P_hat law (erratum 2 of eq. 23)
+  theta: 750.0                    # P_hat law, eq. (23) as corrected (docs/errata.md#erratum-eq-23)
   vartheta: 1.0                   # eq. (27)
   k: 1.0                          # eq. (25)
   omega0: 0.2243994752564138      # pi / 14, x = sin(omega0 t)
@@ -57,7 +57,7 @@ controllers:                      # gains of `voltage-asmc compare` (one block p
   smc:                            # eq. (32): U = q_ddot_d + lambda e_dot + Gamma sign(s)
     lambda: 10.0
     gamma: 10.0                   # Gamma_smc >= |Y + d|
-  dsmc:                           # eqs. (33)-(34), erratum 4 (q_dddot_d), all integrals from zero
+  dsmc:                           # eqs. (33)-(34) (docs/errata.md#erratum-eq-33), integrals from 0
     rho1: 30.0
     rho2: 200.0
     b1: 60.0

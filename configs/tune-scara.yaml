@@ -7,13 +7,13 @@
 #                                                                  # (~30 s with --jobs 1)
 #   voltage-asmc simulate results/scara-tune/best.yaml            # the tuned gains, 28 s
 #
-# Cost and normalisation: see README "Gain tuning" (trial 0 is the paper's gains, cost 1.4).
+# Cost and normalisation: see docs/tuning.md (trial 0 is the paper's gains, cost 1.4).
 base: scara.yaml                  # the paper's Section V, unchanged
 
 tune:
   params:                         # controller.<gain>: range of the search
     controller.lambda: {low: 1.0, high: 50.0, log: true}     # eq. (9) [1/s]
-    controller.theta: {low: 10.0, high: 10000.0, log: true}  # P_hat law (erratum 2)
+    controller.theta: {low: 10.0, high: 10000.0, log: true}  # P_hat law (docs/errata.md#erratum-eq-23)
     controller.k: {low: 0.1, high: 20.0, log: true}          # eq. (25)
     controller.eta: {low: 0.00001, high: 1.0, log: true}     # eq. (29)
   weights:                        # of the terms normalised by the paper's gains (=1 there)
