@@ -64,6 +64,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - Your own robot: own-robot.md
+  - Results, figures and animation: results.md
   - The method:
       - Equations as implemented: method.md
       - Errata and decisions: errata.md

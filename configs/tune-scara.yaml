@@ -1,6 +1,6 @@
 # Gain tuning of the proposed controller (ASMC) on the paper's SCARA: configs/scara.yaml
-# (the paper's Section V, unchanged) plus a tune: section. Section VII of the paper says the
-# gains were tuned by hand; this searches lambda, theta, k and eta with Optuna (TPE) on
+# (the paper's Section V, unchanged) plus a tune: section. The paper tunes its
+# gains by hand (Section VI); this searches lambda, theta, k and eta with Optuna (TPE) on
 # 14 s runs (the initial transient and the 2 V disturbance pulse of 10 s to 12 s):
 #
 #   voltage-asmc tune configs/tune-scara.yaml --jobs 2            # 40 trials: ~22 s on 2 cores
