@@ -18,7 +18,7 @@ this prints, as medians of ``--repeats`` runs (default 5) interleaved in one pro
   in a fresh subprocess per measurement, started after the set-up), for the default
   duration and 10x it, and a 600 s SCARA run with ``simulation.log_every``.
 
-Timings are noisy on a shared machine: the medians and the same-process ratios are the
+Timings are noisy on a busy machine: the medians and the same-process ratios are the
 figures to read; absolute seconds move with the load. ``--quick`` is a smoke run
 (1 s runs, 2 repeats, a 20 s long run). ``--json FILE`` writes everything printed.
 

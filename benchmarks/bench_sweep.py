@@ -13,9 +13,9 @@ folder, so the figures include the CSV rows, summary.md and summary.png.
 * jobs 2, warm: loky's reusable workers already running.
 
 Printed: median wall time [s] and throughput [runs/min] of each, the speed-up
-serial / jobs 2 and the scaling efficiency speed-up / 2. The machine has 2
-cores shared with other users: the load average is printed before and after,
-and a busy machine lowers the parallel figures. Load-independent, the CPU time
+serial / jobs 2 and the scaling efficiency speed-up / 2. Other processes on
+the machine lower the parallel figures, so the load average is printed before
+and after. Load-independent, the CPU time
 of the whole sweep (this process plus the reaped workers) serial vs jobs 2
 cold says what the parallel engine costs on top of the runs themselves.
 """
@@ -90,7 +90,7 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=2.0, help="simulated seconds per run")
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
-    print(f"load average before: {os.getloadavg()[0]:.2f} (2 cores, shared)")
+    print(f"load average before: {os.getloadavg()[0]:.2f} ({os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         sweep = make_sweep(folder, args.duration)
