@@ -3,8 +3,7 @@
 # gains by hand (Section VI); this searches lambda, theta, k and eta with Optuna (TPE) on
 # 14 s runs (the initial transient and the 2 V disturbance pulse of 10 s to 12 s):
 #
-#   voltage-asmc tune configs/tune-scara.yaml --jobs 2            # 40 trials: ~22 s on 2 cores
-#                                                                  # (~30 s with --jobs 1)
+#   voltage-asmc tune configs/tune-scara.yaml --jobs 2            # 40 trials of 14 s runs
 #   voltage-asmc simulate results/scara-tune/best.yaml            # the tuned gains, 28 s
 #
 # Cost and normalisation: see docs/tuning.md (trial 0 is the paper's gains, cost 1.4).
