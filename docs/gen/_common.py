@@ -9,6 +9,7 @@ says what was measured, the command that reproduces it and the class of machine.
 from __future__ import annotations
 
 import argparse
+import inspect
 import os
 import platform
 import sys
@@ -75,17 +76,31 @@ def versions() -> str:
     return ", ".join(parts)
 
 
+def _generator_command(quick: bool) -> str:
+    """The command that rewrites the fragments of the calling generator, e.g.
+    ``python docs/gen/sweeps.py --quick`` (the generator is the file that called
+    :func:`provenance`)."""
+    caller = Path(inspect.stack(0)[2].filename).resolve()
+    script = caller.relative_to(ROOT).as_posix() if caller.is_relative_to(ROOT) else caller.name
+    return f"python {script}" + (" --quick" if quick else "")
+
+
 def provenance(what: str, command: str, quick: bool, quick_note: str = "") -> str:
-    """The closing line of a fragment: what was measured, how to repeat it, where."""
-    text = f"*{what} Reproduce with `{command}`. Measured on a {hardware_class()} ({versions()}).*"
-    if quick:
-        note = f" ({quick_note})" if quick_note else ""
-        text = (
-            f'!!! warning "Quick mode"\n    These figures come from `--quick`{note}, a '
-            f"shortened run for the tests; run the generator without `--quick` for the "
-            f"full figures.\n\n{text}"
-        )
-    return text + "\n"
+    """The closing line of a fragment: what was measured, how to repeat it, where.
+
+    In quick mode the figures are not those of ``command``: the fragment then names the
+    generator's ``--quick`` run that made it, and ``command`` as the full study."""
+    where = f"Measured on a {hardware_class()} ({versions()})."
+    if not quick:
+        return f"*{what} Reproduce with `{command}`. {where}*\n"
+    note = f" ({quick_note})" if quick_note else ""
+    generator = _generator_command(True)
+    return (
+        f'!!! warning "Quick mode"\n    These figures come from `{generator}`{note}, a '
+        f"shortened run that the tests also make. `{generator.removesuffix(' --quick')}` "
+        f"runs the full study (`{command}`) and rewrites this table.\n\n"
+        f"*{what} Reproduce with `{generator}`. {where}*\n"
+    )
 
 
 def md_table(header: Sequence[str], rows: Iterable[Sequence[object]], align: str = "") -> str:
