@@ -15,6 +15,7 @@ from voltage_asmc.results.figures import (
     save_figures,
     write_figures,
 )
+from voltage_asmc.results.outputs import MANIFEST
 
 # 1.5 s of the paper's SCARA with the disturbance pulse moved into the run.
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
@@ -363,6 +364,7 @@ def test_simulate_command_writes_figures_and_animation(tmp_path, scara_config):
 
     assert main([*args, "--out", str(tmp_path / "c"), "--no-plots", "--no-html"]) == 0
     assert sorted(p.name for p in (tmp_path / "c").iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "report.html",

@@ -13,7 +13,7 @@ from .console import out
 def report(
     result_dir: Annotated[
         Path,
-        typer.Argument(help="A folder written by simulate, compare or sweep"),
+        typer.Argument(metavar="RESULT_DIR", help="A folder written by simulate, compare or sweep"),
     ],
 ) -> None:
     """Write RESULT_DIR/report.html again from the folder's files (a comparison's
