@@ -19,7 +19,7 @@ def make(n=3, **gains):
 
 def test_control_law_and_adaptive_laws_by_hand():
     """eq. (12) with Y_hat = P^T Psi (16), d_hat = rho sign(s) (18), U_r = eps + k s (25);
-    then one Euler step of P_dot = theta s Psi (erratum 2), eps_dot = vartheta s (27),
+    then one Euler step of P_dot = theta s Psi (errata.md#erratum-eq-23), eps_dot = vartheta s (27),
     rho_dot = eta |s| (29)."""
     lam, eta, theta, vth, k, w = np.array([10.0, 5.0]), 0.5, 3.0, 2.0, 1.5, 0.4
     c = make(
@@ -111,7 +111,7 @@ def asmc_by_the_equations(calls, lam, eta, theta, vth, k, w, Ts):
         U = ref.q_ddot + Y_hat + rho * np.sign(s) + lam * e_dot + eps + k * s  # eq. (12)
         out.append({"U": U, "s": s, "Y_hat": Y_hat, "P_hat": P.copy(), "eps_hat": eps.copy(),
                     "rho_hat": rho.copy()})  # fmt: skip
-        P = P + Ts * theta * np.outer(psi, s)  # erratum 2
+        P = P + Ts * theta * np.outer(psi, s)  # eq. (23) as corrected, errata.md#erratum-eq-23
         eps = eps + Ts * vth * s  # eq. (27)
         rho = rho + Ts * eta * np.abs(s)  # eq. (29)
     return out, (P, eps, rho)
@@ -120,7 +120,8 @@ def asmc_by_the_equations(calls, lam, eta, theta, vth, k, w, Ts):
 def test_adaptive_laws_with_both_signs_of_s_on_different_joints():
     """Every law of eqs. (12)-(29) over four samples, per-joint gains, with s > 0 on joint 1,
     s < 0 on joint 2 and s = 0 on joint 3 at every sample: rho_hat grows by eta |s| on
-    both signed joints (eq. 29), P_hat and eps_hat follow the sign of s (erratum 2, eq. 27),
+    both signed joints (eq. 29), P_hat and eps_hat follow the sign of s (eq. 23 as corrected,
+    eq. 27),
     d_hat = rho_hat sign(s) (eq. 18) and nothing moves where s = 0."""
     lam = np.array([10.0, 5.0, 2.0])
     eta, theta = np.array([0.5, 0.25, 0.75]), np.array([3.0, 7.0, 1.0])

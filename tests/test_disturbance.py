@@ -130,7 +130,7 @@ def test_no_disturbance():
 
 
 def test_make_pulse_from_config_defaults():
-    """The project default (paper-notes): 2 V on every motor from 10 s to 12 s."""
+    """The project default (docs/errata.md#decision-disturbance): 2 V on every motor, 10-12 s."""
     d = make_disturbance(C.PulseDisturbance(type="pulse"), 3)
     assert isinstance(d, Pulse) and d.period is None
     np.testing.assert_array_equal(d(9.999), np.zeros(3))

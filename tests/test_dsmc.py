@@ -1,4 +1,5 @@
-"""Dynamic SMC, eqs. (33)-(34) with erratum 4, on the unit double integrator q_ddot = U - d.
+"""Dynamic SMC, eqs. (33)-(34) as corrected (docs/errata.md#erratum-eq-33), on the unit
+double integrator q_ddot = U - d.
 
 On that plant Y = 0 in eq. (7), so Phi = Y + d = d and e_ddot = Lambda + Phi
 with Lambda = q_ddot_d - U (eq. 34). Differentiating
@@ -117,7 +118,8 @@ def test_u_internal_is_the_euler_integral_of_u_dot_starting_at_zero():
 
 
 def test_one_step_of_eq_33_by_hand():
-    """U_dot at a hand-picked sample, eq. (33) with erratum 4, numbers written out."""
+    """U_dot at a hand-picked sample, eq. (33) as corrected (docs/errata.md#erratum-eq-33),
+    numbers written out."""
     ctx = ControllerContext(1, TS, np.array([40.0]))
     ctrl = make_controller("dsmc", DSMCParams(), ctx)
     ref = Reference(np.array([0.3]), np.array([0.2]), np.array([1.5]), np.array([-0.7]))
@@ -200,7 +202,7 @@ GAINS = {  # per joint, all different
 
 
 def dsmc_by_the_equations(calls, g, Ts, U_max=None):
-    """U and the logged values of eqs. (33)-(34) with erratum 4 over a sequence of
+    """U and the logged values of eqs. (33)-(34) (errata.md#erratum-eq-33) over a sequence of
     (q, q_dot, q_ddot, ref), written plainly; every state starts at zero and is logged
     before its Euler update; with U_max the update of U_DSMC is clipped (anti-windup)."""
     n = len(g["L"])

@@ -1,7 +1,7 @@
 """RK4 steppers of voltage_asmc.model.integrators.
 
 * rk4_step, the allocating reference: order-4 convergence. The plant is integrated with
-  fixed-step RK4 (paper-notes "What the paper leaves open": plant integrated with
+  fixed-step RK4 (docs/errata.md#decision-sampling: plant integrated with
   fixed-step RK4). Global error O(h^4): halving the step divides the error by about
   2^4 = 16.
 * The fused SemiLinearRK4 and the generic in-place RK4 against rk4_step, and RK4 against

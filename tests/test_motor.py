@@ -28,7 +28,7 @@ def test_field_names():
 
 @pytest.mark.parametrize("n", [1, 3, 6])
 def test_from_config_broadcasts_scalars(n):
-    """A scalar in the config means the same value on every joint (paper-notes)."""
+    """A scalar in the config means the same value on every joint (errata.md#decision-shapes)."""
     m = Motors.from_config(MotorsConfig(**PAPER), n)
     assert m.n == n
     for name, value in PAPER.items():
@@ -92,7 +92,7 @@ def motors() -> Motors:
     ],
 )
 def test_saturate(motors, U, expected):
-    """|U_i| <= U_max_i per joint (paper-notes erratum 5), inside values unchanged."""
+    """|U_i| <= U_max_i per joint (docs/errata.md#erratum-saturation), inside values unchanged."""
     U = np.array(U)
     np.testing.assert_array_equal(motors.saturate(U), expected)
     out = np.empty(3)

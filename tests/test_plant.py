@@ -203,7 +203,7 @@ def test_electric_robot_derivative_into_matches_eqs_1_to_3(scara_setup):
 
 
 def test_electric_robot_rejects_wrong_motor_count(robot):
-    """One motor per joint (paper-notes: every motor constant is per joint)."""
+    """One motor per joint (docs/errata.md#decision-shapes)."""
     with pytest.raises(ValueError, match="2 motors for 3 joints"):
         ElectricRobot(robot, paper_motors(2))
 

@@ -46,7 +46,8 @@ def test_log_layout(scara_result):
     on = (r.t >= 10 - 1e-9) & (r.t < 12 - 1e-9)
     np.testing.assert_array_equal(r["d"][on], 2.0)
     np.testing.assert_array_equal(r["d"][~on], 0.0)
-    # the controller starts at q(0) of Section V with zero estimator states (paper-notes)
+    # the controller starts at q(0) of Section V with zero estimator states
+    # (docs/errata.md#decision-initial-state)
     np.testing.assert_array_equal(r["q"][0], [0.04, 0.05, 0.06])
     assert not r["P_hat"][0].any() and not r["rho_hat"][0].any()
 

@@ -7,7 +7,7 @@ Per joint i, with e = q_d - q (eq. 8) and s = e_dot + lambda e (eq. 9):
   of x = sin(omega0 t)
 * d_hat = rho_hat sign(s)                                          (eq. 18)
 * U_r = eps_hat + k s                                               (eq. 25)
-* P_hat_dot = theta s Psi (column i: theta s_i Psi)                (erratum 2, eq. 23)
+* P_hat_dot = theta s Psi (column i: theta s_i Psi)                (eq. 23, errata.md#erratum-eq-23)
 * eps_hat_dot = vartheta s                                          (eq. 27)
 * rho_hat_dot = eta |s|                                             (eq. 29)
 
@@ -34,7 +34,7 @@ class ASMCParams(SwitchingParams):
 
     lambda_: PerJointPositive = Field(10.0, alias="lambda")  # sliding-surface slope [1/s]
     eta: PerJointNonNegative = 0.001  # rho_hat adaptation rate, eq. (29)
-    theta: PerJointNonNegative = 750.0  # Legendre coefficient rate, erratum 2
+    theta: PerJointNonNegative = 750.0  # Legendre coefficient rate, errata.md#erratum-eq-23
     vartheta: PerJointNonNegative = 1.0  # eps_hat adaptation rate, eq. (27)
     k: PerJointNonNegative = 1.0  # robust term gain, eq. (25) [V s/rad]
     omega0: Positive = math.pi / 14  # x = sin(omega0 t) [rad/s]
@@ -116,7 +116,7 @@ class ASMC(Controller):
         self._logged_states[...] = self._states  # P_hat, eps_hat, rho_hat before the update
 
         # Forward Euler of the adaptive laws over one control period, all rows at once:
-        # P_hat += Ts theta s Psi (erratum 2), eps_hat += Ts vartheta s (eq. 27),
+        # P_hat += Ts theta s Psi (errata.md#erratum-eq-23), eps_hat += Ts vartheta s (eq. 27),
         # rho_hat += Ts eta |s| (eq. 29).
         if psi is not self._psi:  # a basis that ignored ``out``
             self._psi[:] = psi

@@ -1,7 +1,7 @@
 """Orthogonal-function bases for the uncertainty estimator, eqs. (14)-(16).
 
 A basis maps time t [s] to the regressor Psi(t) of length m + 1 (shared by
-all joints, paper-notes "Symbols and shapes"). The paper uses Legendre
+all joints, docs/errata.md#decision-shapes). The paper uses Legendre
 polynomials zeta_0..zeta_m of x = sin(omega0 t), which maps [0, inf) into
 [-1, 1]. Chebyshev polynomials of the same x and a Fourier series in
 omega0 t are the alternatives (``controller.basis``). New bases subclass

@@ -1,6 +1,6 @@
 """Dynamic sliding-mode control, the paper's second baseline (eqs. 33-34).
 
-Per joint i, with e = q_d - q (eq. 8) and erratum 4 of the paper notes (the
+Per joint i, with e = q_d - q (eq. 8) and the eq. (33) erratum (docs/errata.md#erratum-eq-33) (the
 law starts with the third derivative of q_d):
 
 * sigma_1 = e_dot + rho1 e + rho2 int(e)                             (eq. 33)
@@ -28,7 +28,7 @@ a (1 - exp(-k Ts / tau)), without a steady-state bias.
 
 U (U_DSMC), int(e) and int(sigma_1) are controller states, integrated by
 forward Euler at the control period Ts and all starting at zero. The paper
-lets U_DSMC run free even when the motor saturates at U_max (erratum 5);
+lets U_DSMC run free even when the motor saturates at U_max (docs/errata.md#erratum-saturation);
 ``anti_windup: true`` clamps it to +-U_max after every update instead.
 """
 
@@ -59,7 +59,8 @@ class DSMCParams(SwitchingParams):
 
 @register
 class DSMC(Controller):
-    """Dynamic SMC, eqs. (33)-(34) with erratum 4: U_DSMC is the integral of U_dot."""
+    """Dynamic SMC, eqs. (33)-(34) as corrected (docs/errata.md#erratum-eq-33): U_DSMC is
+    the integral of U_dot."""
 
     name = "dsmc"
     title = "Dynamic SMC, eqs. (33)-(34)"
@@ -107,7 +108,7 @@ class DSMC(Controller):
         self._e_ddot_est[:] = 0.0
 
     def _e_ddot(self, e_dot: np.ndarray, ref: Reference, q_ddot) -> np.ndarray:
-        """The acceleration error e_ddot that sigma_2 needs (erratum 4)."""
+        """The acceleration error e_ddot that sigma_2 needs (errata.md#erratum-eq-33)."""
         if self.needs_acceleration:
             if q_ddot is None:
                 raise ValueError("dsmc with acceleration: measured needs q_ddot at every sample")
@@ -134,7 +135,7 @@ class DSMC(Controller):
             + self.delta3 * e
             + self.delta4 * self.int_e
             + self.L * self.switch(sigma2)
-        )  # eq. (33), erratum 4
+        )  # eq. (33), errata.md#erratum-eq-33
         U = self.U.copy()
 
         log = self._log

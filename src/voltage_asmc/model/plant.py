@@ -1,7 +1,7 @@
 """Plants: what the simulator integrates. One interface, two implementations.
 
 * :class:`ElectricRobot`: the paper's coupled plant, eqs. (1)-(3) (exact, no
-  lumping; paper-notes "Plant used in simulation"). State x = [q, q_dot, Ia].
+  lumping; docs/errata.md#decision-plant). State x = [q, q_dot, Ia].
 * :class:`DoubleIntegrator`: q_ddot = U - d, an ideal plant with known
   uncertainty for controller tests. State x = [q, q_dot].
 
