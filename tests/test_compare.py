@@ -2,7 +2,7 @@
 
 The three controllers (proposed ASMC, conventional SMC of eq. (32), DSMC of
 eqs. (33)-(34)) are run once for this module through the command line; the
-claims of Section V are checked by the margins of issue 3 on what compare
+claims of Section V are checked with stated margins on what compare
 wrote, and the written files against each other.
 """
 

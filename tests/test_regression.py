@@ -1,7 +1,7 @@
 """Regression pin of configs/scara.yaml: the numbers of ``metrics.json``.
 
-The literals below were produced by the simulation loop before the performance
-work of issue 5 (commit ad77ea6, RK4 at 0.5 ms, controller at 1 ms). Every
+The literals below were produced by the original, unoptimised simulation loop
+(commit ad77ea6, RK4 at 0.5 ms, controller at 1 ms). Every
 optimisation of the loop must reproduce them to 1e-9 relative: a faster loop
 that changes results beyond round-off is a different simulation. Do not
 loosen the tolerance; if a deliberate model change moves these numbers,
