@@ -1,19 +1,18 @@
 # Gain tuning of the proposed controller (ASMC) on the paper's SCARA: configs/scara.yaml
-# (the paper's Section V, unchanged) plus a tune: section. Section VII of the paper says the
-# gains were tuned by hand; this searches lambda, theta, k and eta with Optuna (TPE) on
+# (the paper's Section V, unchanged) plus a tune: section. The paper tunes its
+# gains by hand (Section VI); this searches lambda, theta, k and eta with Optuna (TPE) on
 # 14 s runs (the initial transient and the 2 V disturbance pulse of 10 s to 12 s):
 #
-#   voltage-asmc tune configs/tune-scara.yaml --jobs 2            # 40 trials: ~22 s on 2 cores
-#                                                                  # (~30 s with --jobs 1)
+#   voltage-asmc tune configs/tune-scara.yaml --jobs 2            # 40 trials of 14 s runs
 #   voltage-asmc simulate results/scara-tune/best.yaml            # the tuned gains, 28 s
 #
-# Cost and normalisation: see README "Gain tuning" (trial 0 is the paper's gains, cost 1.4).
+# Cost and normalisation: see docs/tuning.md (trial 0 is the paper's gains, cost 1.4).
 base: scara.yaml                  # the paper's Section V, unchanged
 
 tune:
   params:                         # controller.<gain>: range of the search
     controller.lambda: {low: 1.0, high: 50.0, log: true}     # eq. (9) [1/s]
-    controller.theta: {low: 10.0, high: 10000.0, log: true}  # P_hat law (erratum 2)
+    controller.theta: {low: 10.0, high: 10000.0, log: true}  # P_hat law (docs/errata.md#erratum-eq-23)
     controller.k: {low: 0.1, high: 20.0, log: true}          # eq. (25)
     controller.eta: {low: 0.00001, high: 1.0, log: true}     # eq. (29)
   weights:                        # of the terms normalised by the paper's gains (=1 there)
