@@ -115,13 +115,13 @@ def test_a_batch_returns_results_and_saves_folders(base, tmp_path):
 
 def test_batches_are_cut_to_the_log_budget(base, batched, monkeypatch):
     calls = []
-    real = batch_runs.run_batch
+    real = batch_runs.sim_batch.run_batch
 
     def spy(setups, **kw):
         calls.append(len(setups))
         return real(setups, **kw)
 
-    monkeypatch.setattr(batch_runs, "run_batch", spy)
+    monkeypatch.setattr(batch_runs.sim_batch, "run_batch", spy)
     monkeypatch.setattr(batch_runs, "LOG_BUDGET", 2 * 8 * 201 * 9)  # two runs' metric logs
     records = run_batch_tasks(tasks(base))
     assert comparable(records) == comparable(batched)
@@ -134,7 +134,7 @@ def test_automatic_batch_size_and_plan():
     assert batch_size(10, 4) == 3 and batch_size(1, 8) == 1
     assert batch_size(200, 2, 7) == 7
     chunks = plan(list(range(10)), 1, 4)
-    assert chunks == [[0, 1, 2, 3], [4, 5, 6, 7], [8, 9]]
+    assert [b.tasks for b in chunks] == [[0, 1, 2, 3], [4, 5, 6, 7], [8, 9]]
 
 
 def test_sweep_command_batch_size(tmp_path, base, capsys):

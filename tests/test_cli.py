@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from voltage_asmc.cli import main
+from voltage_asmc.results.outputs import MANIFEST
 
 
 def run(argv, capsys):
@@ -15,6 +16,7 @@ def run(argv, capsys):
     return code, captured.out, captured.err
 
 
+@pytest.mark.slow
 def test_simulate_writes_results_and_prints_metrics(scara_config, tmp_path, capsys):
     out = tmp_path / "run"
     code, stdout, _ = run(
@@ -35,11 +37,14 @@ def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tm
     code, stdout, _ = run(["simulate", str(scara_config), "--out", str(out), *args], capsys)
     assert code == 0 and f"results written to {out.resolve()}" in " ".join(stdout.split())
     assert sorted(p.name for p in out.iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
+        "report.html",  # the page to open first, here without figures
         "timeseries.npz",
     ]
-    code, _, _ = run(["simulate", str(scara_config), "--out", str(out), *args, "--csv"], capsys)
+    again = ["simulate", str(scara_config), "--out", str(out), *args, "--csv", "--force"]
+    code, _, _ = run(again, capsys)
     assert code == 0 and (out / "timeseries.csv").is_file()
     header = (out / "timeseries.csv").open().readline()
     assert header.startswith("t [s],q.joint1 [rad],q.joint2 [rad],q.joint3 [m],")

@@ -1,7 +1,7 @@
 """Regression pin of configs/scara.yaml: the numbers of ``metrics.json``.
 
-The literals below were produced by the simulation loop before the performance
-work of issue 5 (commit ad77ea6, RK4 at 0.5 ms, controller at 1 ms). Every
+The literals below were produced by the original, unoptimised simulation loop
+(commit ad77ea6, RK4 at 0.5 ms, controller at 1 ms). Every
 optimisation of the loop must reproduce them to 1e-9 relative: a faster loop
 that changes results beyond round-off is a different simulation. Do not
 loosen the tolerance; if a deliberate model change moves these numbers,
@@ -10,14 +10,9 @@ re-pin them in the same commit and say why.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-import voltage_asmc as va
-
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "scara.yaml"
 RTOL = 1e-9
 
 PINNED = {
@@ -41,11 +36,6 @@ PINNED_P_HAT_END = [
     [0.035656730987860846, -0.05268683555314726, -0.14203310763525898],
     [-0.21944277207078103, -0.23444722022965855, -0.2791036952756352],
 ]
-
-
-@pytest.fixture(scope="module")
-def scara_result():
-    return va.simulate(va.load_config(CONFIG))
 
 
 @pytest.mark.parametrize("name", sorted(PINNED))

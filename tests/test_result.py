@@ -7,13 +7,9 @@ import pytest
 import yaml
 
 import voltage_asmc as va
+from voltage_asmc.results.outputs import MANIFEST
 from voltage_asmc.results.result import Result, load_result
 from voltage_asmc.results.signals import SIGNALS
-
-
-@pytest.fixture(scope="module")
-def scara_result(scara_config):
-    return va.simulate(va.load_config(scara_config))
 
 
 def small_result(**changes) -> Result:
@@ -47,6 +43,7 @@ def test_save_and_load_round_trip(scara_result, tmp_path):
     ]
     folder = scara_result.save(tmp_path / "run", csv=True)
     assert sorted(p.name for p in folder.iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "timeseries.csv",

@@ -134,6 +134,7 @@ def test_parallel_batches_give_the_serial_baseline(study, parallel):
     assert done.trials == 4
 
 
+@pytest.mark.dask
 def test_dask_cluster_gives_the_trials_of_local_jobs(study, parallel, tmp_path):
     """The same batches (jobs=2) on a Dask LocalCluster: the same trials, as the study
     is told in trial order whoever finishes first."""
@@ -172,6 +173,7 @@ def test_diverging_trial_is_recorded_with_the_penalty(tmp_path):
     assert done.failed == 2 and done.best_number == 0
 
 
+@pytest.mark.slow
 def test_storage_resumes_the_study(tmp_path):
     config = write_config(tmp_path, {**TUNE, "params": {"controller.lambda": TUNE["params"]
                                                        ["controller.lambda"]}})  # fmt: skip
@@ -185,6 +187,27 @@ def test_storage_resumes_the_study(tmp_path):
     other = write_config(tmp_path, {**TUNE, "duration": 0.5})
     assert main(["tune", str(other), "--storage", url, "--out", str(tmp_path / "c")]) == 2
     assert not (tmp_path / "c").exists()
+
+
+def test_resume_of_a_finished_tuning_evaluates_no_trial(tmp_path):
+    """Resume contract: a study that already holds its trials runs none of them again.
+    Counted by the trials the tuning reports finishing (progress) and by trials.csv,
+    which comes out byte for byte the same."""
+    tune = {**TUNE, "params": {"controller.lambda": TUNE["params"]["controller.lambda"]},
+            "duration": 0.1}  # fmt: skip
+    config = write_config(tmp_path, tune)
+    url = f"sqlite:///{tmp_path / 'tune.db'}"
+    first: list[tuple[int, int]] = []
+    run_tuning(config, 2, storage=url, out_dir=tmp_path / "a", progress=lambda *a: first.append(a))
+    assert first == [(0, 2), (1, 2), (2, 2)]
+    again: list[tuple[int, int]] = []
+    done = run_tuning(
+        config, 2, storage=url, out_dir=tmp_path / "b", progress=lambda *a: again.append(a)
+    )
+    assert again == [(2, 2)]  # finished before it started: no trial evaluated
+    assert done.trials == 2
+    trials = (tmp_path / "a" / "trials.csv").read_bytes()
+    assert (tmp_path / "b" / "trials.csv").read_bytes() == trials
 
 
 BAD = [
@@ -243,6 +266,7 @@ def test_simulate_ignores_the_tune_section(tmp_path):
     assert with_tune == plain.metrics["iae"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_trials_in_the_storage_and_a_resume_finishes(tmp_path):
     """Ctrl-C: exit 130, one paragraph, no output folder; the finished trials stay in
     the storage, the interrupted one is marked fail, a resume adds new trials."""

@@ -8,55 +8,75 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import BatchSizeOption
+from .options import BatchSizeOption, SetOption
+
+_Resume = Annotated[
+    bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
+]
+_RetryFailed = Annotated[
+    bool,
+    typer.Option("--retry-failed", metavar="", help="With --resume: run the failed runs again."),
+]
 
 
 def sweep(
     sweep_file: Annotated[
-        Path, typer.Argument(help="Sweep YAML, e.g. configs/sweep-disturbance.yaml")
+        Path,
+        typer.Argument(metavar="SWEEP", help="Sweep YAML, e.g. configs/sweep-disturbance.yaml"),
     ],
     jobs: Annotated[
         int | None,
         typer.Option(
             "--jobs",
             min=1,
+            metavar="N",
             help="Local worker processes (default: all cores; ignored with --scheduler).",
         ),
     ] = None,
     scheduler: Annotated[
         str | None,
-        typer.Option("--scheduler", help="Run on a Dask distributed cluster (tcp://host:8786)."),
+        typer.Option(
+            "--scheduler",
+            metavar="ADDRESS",
+            help="Run on a Dask distributed cluster (tcp://host:8786).",
+        ),
     ] = None,
-    resume: Annotated[
-        bool, typer.Option("--resume", help="Skip the runs already in DIR/sweep.csv.")
-    ] = False,
+    resume: _Resume = False,
+    retry_failed: _RetryFailed = False,
     out_dir: Annotated[
         Path | None,
         typer.Option(
             "--out",
+            metavar="DIR",
             help="Output folder (default: out: of the sweep file, else results/<sweep name>)",
         ),
     ] = None,
     keep_timeseries: Annotated[
-        bool, typer.Option("--keep-timeseries", help="Also save every run to DIR/runs/<id>/.")
+        bool,
+        typer.Option(
+            "--keep-timeseries", metavar="", help="Also save every run to DIR/runs/<id>/."
+        ),
     ] = False,
     metric: Annotated[
         str,
         typer.Option(
             "--metric",
+            metavar="METRIC",
             help="Metric of the summary, a metrics.json key: rms_error, rms_error_steady, "
             "max_abs_error_steady, iae, rms_voltage, max_abs_voltage, saturation_fraction, "
             "chattering.",
         ),
     ] = "rms_error_steady",
+    overrides: SetOption = None,
     batch_size: BatchSizeOption = None,
 ) -> None:
-    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png."""
+    """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png,
+    report.html."""
     from ..studies.sweep import SweepInterrupted, load_sweep, run_sweep
     from .progress import DelayedProgress
     from .tables import sweep_table
 
-    sw = load_sweep(sweep_file)
+    sw = load_sweep(sweep_file, overrides)
     where = f"Dask at {scheduler}" if scheduler else f"{jobs or 'all'} local processes"
     bar = DelayedProgress(f"{len(sw.runs)} runs on {where}", err)
     try:
@@ -70,13 +90,14 @@ def sweep(
                 keep_timeseries=keep_timeseries,
                 metric=metric,
                 progress=bar,
+                retry_failed=retry_failed,
                 batch_size=batch_size,
             )
     except KeyboardInterrupt:
         raise SweepInterrupted() from None
-    print_wide(sweep_table(done))
+    print_wide(sweep_table(done), keep=len(done.summary[0].values) + 3 if done.summary else 1)
     out.print(
         f"{done.total} runs ({done.skipped} already recorded): {done.ok} ok, {done.failed} "
-        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png",
+        f"failed; written {done.out_dir}/sweep.csv, summary.md, summary.png, report.html",
         soft_wrap=True,
     )

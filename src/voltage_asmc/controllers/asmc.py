@@ -7,7 +7,7 @@ Per joint i, with e = q_d - q (eq. 8) and s = e_dot + lambda e (eq. 9):
   of x = sin(omega0 t)
 * d_hat = rho_hat sign(s)                                          (eq. 18)
 * U_r = eps_hat + k s                                               (eq. 25)
-* P_hat_dot = theta s Psi (column i: theta s_i Psi)                (erratum 2, eq. 23)
+* P_hat_dot = theta s Psi (column i: theta s_i Psi)                (eq. 23, errata.md#erratum-eq-23)
 * eps_hat_dot = vartheta s                                          (eq. 27)
 * rho_hat_dot = eta |s|                                             (eq. 29)
 
@@ -25,7 +25,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..config.fields import PerJointNonNegative, PerJointPositive
+from ..config.fields import Integer, PerJointNonNegative, PerJointPositive, Positive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 from .basis import BASES, make_basis
@@ -36,12 +36,12 @@ class ASMCParams(SwitchingParams):
 
     lambda_: PerJointPositive = Field(10.0, alias="lambda")  # sliding-surface slope [1/s]
     eta: PerJointNonNegative = 0.001  # rho_hat adaptation rate, eq. (29)
-    theta: PerJointNonNegative = 750.0  # Legendre coefficient rate, erratum 2
+    theta: PerJointNonNegative = 750.0  # Legendre coefficient rate, errata.md#erratum-eq-23
     vartheta: PerJointNonNegative = 1.0  # eps_hat adaptation rate, eq. (27)
     k: PerJointNonNegative = 1.0  # robust term gain, eq. (25) [V s/rad]
-    omega0: float = Field(math.pi / 14, gt=0)  # x = sin(omega0 t) [rad/s]
+    omega0: Positive = math.pi / 14  # x = sin(omega0 t) [rad/s]
     # m: polynomial degree (zeta_0..zeta_m) or, for fourier, the number of harmonics
-    terms: int = Field(4, ge=0, le=50)
+    terms: Integer = Field(4, ge=0, le=50)
     basis: Literal[tuple(BASES)] = "legendre"  # type: ignore[valid-type]
 
 
@@ -50,6 +50,7 @@ class ASMC(Controller):
     """Legendre-estimator adaptive sliding-mode controller, eq. (12)."""
 
     name = "asmc"
+    title = "Proposed ASMC"
     Params = ASMCParams
     logged = {
         "s": "{q}/s",
@@ -136,7 +137,7 @@ class ASMC(Controller):
         self._logged_states[...] = self._states  # P_hat, eps_hat, rho_hat before the update
 
         # Forward Euler of the adaptive laws over one control period, all rows at once:
-        # P_hat += Ts theta s Psi (erratum 2), eps_hat += Ts vartheta s (eq. 27),
+        # P_hat += Ts theta s Psi (errata.md#erratum-eq-23), eps_hat += Ts vartheta s (eq. 27),
         # rho_hat += Ts eta |s| (eq. 29).
         self._drive_s[...] = s
         np.abs(s, out=self._drive_abs)

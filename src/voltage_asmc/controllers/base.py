@@ -37,9 +37,9 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, model_validator
 
-from ..config.fields import broadcast
+from ..config.fields import NonNegative, broadcast
 from .switching import Switching, make_switch, stack_switch
 
 
@@ -60,7 +60,7 @@ class GainError(ValueError):
 class ControllerParams(BaseModel):
     """Base of every controller's gain model (unknown keys are errors)."""
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
 
 
 class SwitchingParams(ControllerParams):
@@ -71,7 +71,7 @@ class SwitchingParams(ControllerParams):
     """
 
     switching: Switching = "sign"
-    phi: float = Field(0.0, ge=0)
+    phi: NonNegative = 0.0
 
     @model_validator(mode="after")
     def _layer_width(self):
@@ -104,11 +104,18 @@ class Controller(ABC):
     """Base class. Subclasses set ``name``, ``Params`` and ``logged``."""
 
     name: ClassVar[str]
+    #: human name for figures and reports (default: ``name``)
+    title: ClassVar[str]
     Params: ClassVar[type[ControllerParams]]
     logged: ClassVar[dict[str, str]] = {}
     #: True if :meth:`compute` needs the acceleration signal ``q_ddot``; a
     #: controller may set it per instance (e.g. from its params)
     needs_acceleration: bool = False
+
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        if "title" not in cls.__dict__ and "name" in cls.__dict__:
+            cls.title = cls.name
 
     def __init__(self, params: ControllerParams, ctx: ControllerContext):
         self.params = params

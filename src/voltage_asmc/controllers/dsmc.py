@@ -1,6 +1,6 @@
 """Dynamic sliding-mode control, the paper's second baseline (eqs. 33-34).
 
-Per joint i, with e = q_d - q (eq. 8) and erratum 4 of the paper notes (the
+Per joint i, with e = q_d - q (eq. 8) and the eq. (33) erratum (docs/errata.md#erratum-eq-33) (the
 law starts with the third derivative of q_d):
 
 * sigma_1 = e_dot + rho1 e + rho2 int(e)                             (eq. 33)
@@ -28,7 +28,7 @@ a (1 - exp(-k Ts / tau)), without a steady-state bias.
 
 U (U_DSMC), int(e) and int(sigma_1) are controller states, integrated by
 forward Euler at the control period Ts and all starting at zero. The paper
-lets U_DSMC run free even when the motor saturates at U_max (erratum 5);
+lets U_DSMC run free even when the motor saturates at U_max (docs/errata.md#erratum-saturation);
 ``anti_windup: true`` clamps it to +-U_max after every update instead.
 """
 
@@ -40,9 +40,8 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
 
-from ..config.fields import PerJointNonNegative, PerJointPositive
+from ..config.fields import PerJointNonNegative, PerJointPositive, Positive
 from . import register
 from .base import Controller, Reference, SwitchingParams
 
@@ -56,15 +55,17 @@ class DSMCParams(SwitchingParams):
     b2: PerJointNonNegative = 400.0  # sigma_2 weight on int(sigma_1) [1/s^2]
     L: PerJointNonNegative = 10.0  # L_dsmc, switching gain of U_dot [V/s]
     acceleration: Literal["measured", "filtered"] = "measured"  # e_ddot source for sigma_2
-    filter_time_constant: float = Field(0.002, gt=0)  # tau of the filtered derivative [s]
+    filter_time_constant: Positive = 0.002  # tau of the filtered derivative [s]
     anti_windup: bool = False  # clamp U_DSMC to +-U_max (the paper does not)
 
 
 @register
 class DSMC(Controller):
-    """Dynamic SMC, eqs. (33)-(34) with erratum 4: U_DSMC is the integral of U_dot."""
+    """Dynamic SMC, eqs. (33)-(34) as corrected (docs/errata.md#erratum-eq-33): U_DSMC is
+    the integral of U_dot."""
 
     name = "dsmc"
+    title = "Dynamic SMC, eqs. (33)-(34)"
     Params = DSMCParams
     logged = {
         "sigma1": "{q}/s",
@@ -129,7 +130,7 @@ class DSMC(Controller):
         self._e_ddot_est[:] = 0.0
 
     def _e_ddot(self, e_dot: np.ndarray, ref: Reference, q_ddot) -> np.ndarray:
-        """The acceleration error e_ddot that sigma_2 needs (erratum 4)."""
+        """The acceleration error e_ddot that sigma_2 needs (errata.md#erratum-eq-33)."""
         if self.needs_acceleration:
             if q_ddot is None:
                 raise ValueError("dsmc with acceleration: measured needs q_ddot at every sample")
@@ -156,7 +157,7 @@ class DSMC(Controller):
             + self.delta3 * e
             + self.delta4 * self.int_e
             + self.L * self.switch(sigma2)
-        )  # eq. (33), erratum 4
+        )  # eq. (33), errata.md#erratum-eq-33
         U = self.U.copy()
 
         log = self._log

@@ -5,6 +5,7 @@ A run's folder (:func:`write_run`; :func:`write_run_folder`: all or nothing)::
     DIR/config.yaml, timeseries.npz, metrics.json   (Result.write; timeseries.csv on request)
     DIR/figures/        the run's figures (optional)
     DIR/animation.html  the 3-D animation (optional)
+    DIR/report.html     the page to open first (:mod:`.report`)
 """
 
 from __future__ import annotations
@@ -39,8 +40,9 @@ def write_run(
 ) -> None:
     """Write one run into the existing ``folder`` (not atomic by itself): the result
     files (``timeseries.csv`` too with ``csv``), ``figures/`` in ``fmt`` (png | svg |
-    pdf; ``None`` for none) and ``animation.html`` at ``fps`` [1/s] (``None`` for none;
-    it needs the run's ``robot``)."""
+    pdf; ``None`` for none), ``animation.html`` at ``fps`` [1/s] (``None`` for none; it
+    needs the run's ``robot``) and ``report.html`` (with the figures unless ``fmt`` is
+    ``None``)."""
     result.write(folder, csv=csv)
     if fmt is not None:
         from .figures import write_figures
@@ -50,6 +52,9 @@ def write_run(
         from .animation import write_animation
 
         write_animation(result, folder / "animation.html", robot, fps)
+    from .report import write_report
+
+    write_report(folder, figures=fmt is not None)
 
 
 def write_run_folder(
@@ -59,10 +64,13 @@ def write_run_folder(
     *,
     fmt: str | None = "png",
     fps: float | None = 30.0,
+    force: bool = True,
     csv: bool = False,
 ) -> Path:
     """:func:`write_run` all or nothing: everything is written inside one temporary
-    folder that replaces ``folder`` at the end. Returns the resolved folder."""
-    with atomic_dir(folder) as tmp:
+    folder that replaces ``folder`` at the end, if that is a previous result and
+    ``force`` (:func:`~voltage_asmc.results.atomic.atomic_dir`). Returns the resolved
+    folder."""
+    with atomic_dir(folder, "simulate", force) as tmp:
         write_run(result, tmp, robot, fmt=fmt, fps=fps, csv=csv)
     return Path(folder).resolve()

@@ -28,6 +28,12 @@ from .atomic import atomic_dir
 from .signals import SIGNALS, joint_units
 from .spool import row_blocks, write_npz
 
+#: the first lines of a result's config.yaml
+CONFIG_HEADER = (
+    "# The resolved config of this run (every gain and parameter). Its paths are absolute,\n"
+    "# so `voltage-asmc simulate config.yaml` repeats the run from any folder.\n"
+)
+
 
 @dataclass
 class Result:
@@ -96,7 +102,8 @@ class Result:
         """Write the files into an existing ``folder`` (not atomic by itself); the CSV
         only with ``csv``."""
         folder = Path(folder)
-        (folder / "config.yaml").write_text(yaml.safe_dump(self.config, sort_keys=False))
+        text = yaml.safe_dump(self.config, sort_keys=False)
+        (folder / "config.yaml").write_text(CONFIG_HEADER + text)
         meta = {
             "units": self.units,
             "joint_names": self.joint_names,

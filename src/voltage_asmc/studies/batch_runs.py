@@ -20,12 +20,14 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from ..errors import SimulationError
+from ..sim import batch as sim_batch
 from ..sim import build
-from ..sim.batch import batchable, grid_key, loop_options, run_batch
+from ..sim.batch import batchable, grid_key, loop_options
 from ..sim.run import located, make_result, run_metrics, simulate
-from .engine import RunRecord, Task, cached_robot, failed, finished
+from .engine import RunRecord, Task, cached_robot, failed, finished, worker_died
 
 #: the largest batch of the automatic size [runs]
 MAX_BATCH = 64
@@ -46,10 +48,33 @@ def batch_size(count: int, jobs: int, size: int | None = None) -> int:
     return max(1, math.ceil(per_worker / max(1, batches)))
 
 
-def plan(tasks: list[Task], jobs: int, size: int | None = None) -> list[list[Task]]:
+@dataclass(frozen=True)
+class Batch:
+    """Tasks run together (one joblib or Dask task; it is pickled)."""
+
+    tasks: list[Task]
+
+    @property
+    def run_id(self) -> int:
+        """The first task's run id (orders batches as their runs)."""
+        return self.tasks[0].run_id
+
+
+def plan(tasks: list[Task], jobs: int, size: int | None = None) -> list[Batch]:
     """``tasks`` cut in order into batches of :func:`batch_size` runs."""
     step = batch_size(len(tasks), jobs, size)
-    return [tasks[i : i + step] for i in range(0, len(tasks), step)]
+    return [Batch(tasks[i : i + step]) for i in range(0, len(tasks), step)]
+
+
+def run_batch(batch: Batch) -> list[RunRecord]:
+    """:func:`run_batch_tasks` of a batch (what a worker process runs)."""
+    return run_batch_tasks(batch.tasks)
+
+
+def batch_died(batch: Batch, reason: str) -> list[RunRecord]:
+    """The records of a batch whose worker process died under it (twice): each run of
+    it failed, with the reason."""
+    return [worker_died(t, reason) for t in batch.tasks]
 
 
 def run_batch_tasks(tasks: list[Task], progress: BatchProgress | None = None) -> list[RunRecord]:
@@ -111,7 +136,7 @@ def _batch(members: list, progress: BatchProgress | None) -> dict[int, RunRecord
 
     start = time.perf_counter()
     try:
-        runs = run_batch(setups, full=full, progress=report)
+        runs = sim_batch.run_batch(setups, full=full, progress=report)
     except Exception as exc:  # the batch itself failed: every run of it did
         wall = (time.perf_counter() - start) / len(members)
         return {t.run_id: failed(t, exc, w + wall) for t, _, w in members}

@@ -150,18 +150,22 @@ def write_comparison(
     folder: str | Path,
     title: str | None = None,
     fmt: str | None = "png",
+    force: bool = True,
     csv: bool = False,
 ) -> Path:
-    """Write every result folder, comparison.csv and comparison.md into ``folder``;
-    with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's figures in
-    ``<name>/figures/`` and the overlays of all runs in ``figures/``; with ``csv`` each
-    run's ``timeseries.csv``.
+    """Write every result folder, comparison.csv, comparison.md and report.html into
+    ``folder``; with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's
+    figures in ``<name>/figures/`` and the overlays of all runs in ``figures/``; with
+    ``csv`` each run's ``timeseries.csv``.
 
     All or nothing: everything is written into a temporary folder that then
-    replaces ``folder``. Returns the resolved folder.
+    replaces ``folder``, which may be a previous result only (with ``force``;
+    :func:`voltage_asmc.results.atomic.atomic_dir`). Returns the resolved folder.
     """
+    from ..results.report import write_report
+
     markdown = comparison_markdown(results, title)
-    with atomic_dir(folder) as tmp:
+    with atomic_dir(folder, "compare", force) as tmp:
         for name, result in results.items():
             (tmp / name).mkdir()
             # as simulate, without the animation
@@ -172,4 +176,6 @@ def write_comparison(
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
         (tmp / "comparison.md").write_text(markdown)
+        # each run's report is written with its folder
+        write_report(tmp, figures=fmt is not None, runs=False)
     return Path(folder).resolve()

@@ -13,7 +13,8 @@ batches of runs advanced together (:mod:`.batch_runs`; ``batch_size=1``: each ta
 by :func:`run_one`):
 
 * ``jobs=1``: here, in task order (the only path with per-sample progress);
-* ``jobs>1``: joblib (loky) worker processes, records as the batches finish;
+* ``jobs>1``: joblib's (loky) worker processes, records as the batches finish; a
+  worker that dies (killed, out of memory) costs only its batch (:mod:`.pool`);
 * a Dask ``client`` (:func:`cluster`): the batches on a distributed cluster.
 
 A worker builds the robot itself and keeps it per process and URDF version
@@ -27,7 +28,6 @@ from __future__ import annotations
 
 import copy
 import copyreg
-import os
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -38,7 +38,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from ..config import Config, apply_overrides
 from ..controllers.gains import controller_type, switch_controller
-from ..errors import ConfigError, SimulationError, VoltageAsmcError
+from ..errors import ConfigError, MissingDependency, SimulationError, VoltageAsmcError
 from ..results.metrics import METRICS
 from ..sim import build, config_from_dict, simulate
 
@@ -224,39 +224,6 @@ def failed(task: Task, exc: Exception, wall: float) -> RunRecord:
 
 # ----------------------------------------------------------------- local processes
 
-_WATCHDOG: threading.Thread | None = None
-
-
-def _exit_with_parent(parent_pid: int) -> None:
-    """In a pool worker: exit as soon as the study that started it is gone.
-
-    joblib's (loky) workers of a killed parent neither die nor stop working
-    through their queue; a daemon thread that watches the parent pid ends them.
-    """
-    global _WATCHDOG
-    if _WATCHDOG is not None or os.getpid() == parent_pid:
-        return
-
-    def watch() -> None:
-        while os.getppid() == parent_pid:
-            time.sleep(0.2)
-        os._exit(1)
-
-    _WATCHDOG = threading.Thread(target=watch, name="voltage-asmc-parent-watch", daemon=True)
-    _WATCHDOG.start()
-
-
-def _pool_run(task: Task, parent_pid: int) -> RunRecord:
-    _exit_with_parent(parent_pid)
-    return run_one(task)
-
-
-def _pool_batch(tasks: list[Task], parent_pid: int) -> list[RunRecord]:
-    from .batch_runs import run_batch_tasks
-
-    _exit_with_parent(parent_pid)
-    return run_batch_tasks(tasks)
-
 
 def _cores() -> int:
     """Usable cores (joblib counts CPU quotas and affinity, unlike os.cpu_count)."""
@@ -277,27 +244,18 @@ def _serial(tasks: list[Task], progress: RunProgress | None) -> Iterator[RunReco
         yield run_one(task, report)
 
 
-def _serial_batches(batches: list[list[Task]], progress: RunProgress | None):
+def _serial_batches(batches: list, progress: RunProgress | None) -> Iterator[RunRecord]:
     from .batch_runs import run_batch_tasks
 
     for batch in batches:
-        yield from run_batch_tasks(batch, progress)
+        yield from run_batch_tasks(batch.tasks, progress)
 
 
-def _processes(tasks: list[Task], jobs: int) -> Iterator[RunRecord]:
-    from joblib import Parallel, delayed
+def _process_batches(batches: list, jobs: int) -> Iterator[RunRecord]:
+    from .batch_runs import batch_died, run_batch
+    from .pool import processes
 
-    # one task per dispatch so that each record arrives as soon as its run ends
-    parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
-    yield from parallel(delayed(_pool_run)(task, os.getpid()) for task in tasks)
-
-
-def _process_batches(batches: list[list[Task]], jobs: int) -> Iterator[RunRecord]:
-    from joblib import Parallel, delayed
-
-    # one batch per dispatch so that its records arrive as soon as it ends
-    parallel = Parallel(n_jobs=jobs, backend="loky", batch_size=1, return_as="generator_unordered")
-    for records in parallel(delayed(_pool_batch)(batch, os.getpid()) for batch in batches):
+    for records in processes(batches, jobs, run_batch, batch_died):
         yield from records
 
 
@@ -309,9 +267,7 @@ def connect(address: str):
     try:
         from dask.distributed import Client
     except ImportError:
-        raise ConfigError(
-            "--scheduler needs Dask: pip install 'voltage-asmc[dask]'", "--scheduler"
-        ) from None
+        raise MissingDependency("--scheduler", "Dask", "dask") from None
     try:
         return Client(address, timeout="10s")
     except (OSError, TimeoutError, ValueError) as exc:
@@ -348,19 +304,19 @@ def _dask(tasks: list[Task], client) -> Iterator[RunRecord]:
         fut.release()
 
 
-def _dask_batches(batches: list[list[Task]], client) -> Iterator[RunRecord]:
+def _dask_batches(batches: list, client) -> Iterator[RunRecord]:
     from dask.distributed import as_completed
 
-    from .batch_runs import run_batch_tasks
+    from .batch_runs import run_batch
 
-    futures = client.map(run_batch_tasks, batches, pure=False)
+    futures = client.map(run_batch, batches, pure=False)
     members = {f.key: b for f, b in zip(futures, batches, strict=True)}
     for fut in as_completed(futures):
         try:
             yield from fut.result()
         except Exception as exc:  # the worker itself died (killed, out of memory)
             error = f"Dask worker failed: {type(exc).__name__}: {exc}"
-            for t in members[fut.key]:
+            for t in members[fut.key].tasks:
                 yield RunRecord(t.run_id, "failed", error, {}, float("nan"))
         fut.release()
 
@@ -392,7 +348,11 @@ def run_tasks(
     if batch_size == 1:
         if client is not None:
             return _dask(tasks, client)
-        return _serial(tasks, progress) if workers == 1 else _processes(tasks, workers)
+        if workers == 1:
+            return _serial(tasks, progress)
+        from .pool import processes
+
+        return processes(tasks, workers, run_one, worker_died)
     from .batch_runs import plan
 
     if client is not None:
@@ -402,3 +362,8 @@ def run_tasks(
     if workers == 1 or len(batches) == 1:
         return _serial_batches(batches, progress)
     return _process_batches(batches, workers)
+
+
+def worker_died(task: Task, reason: str) -> RunRecord:
+    """The record of a run whose worker process died under it (twice)."""
+    return RunRecord(task.run_id, "failed", reason, {}, float("nan"))
