@@ -37,6 +37,7 @@ def small_result(**changes) -> Result:
 def test_save_and_load_round_trip(scara_result, tmp_path):
     light = scara_result.save(tmp_path / "light")  # the CSV only on request
     assert sorted(p.name for p in light.iterdir()) == [
+        MANIFEST,
         "config.yaml",
         "metrics.json",
         "timeseries.npz",

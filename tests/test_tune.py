@@ -199,7 +199,7 @@ def test_resume_of_a_finished_tuning_evaluates_no_trial(tmp_path):
     url = f"sqlite:///{tmp_path / 'tune.db'}"
     first: list[tuple[int, int]] = []
     run_tuning(config, 2, storage=url, out_dir=tmp_path / "a", progress=lambda *a: first.append(a))
-    assert first == [(0, 2), (1, 2), (2, 2)]
+    assert first == [(0, 2), (2, 2)]  # one round: the baseline with the random startup trials
     again: list[tuple[int, int]] = []
     done = run_tuning(
         config, 2, storage=url, out_dir=tmp_path / "b", progress=lambda *a: again.append(a)

@@ -49,7 +49,7 @@ def table(report: dict) -> str:
         return [label, *(make(rows[n]) for n in names)]
 
     def memory(row, key):
-        return fmt(row["memory"][key]["peak_mb"])
+        return fmt(row["memory"][key]["peak_rss_mib"])
 
     def long_run(row):
         keys = sorted(k for k in row["memory"] if "log_every" in k)
@@ -80,10 +80,10 @@ def table(report: dict) -> str:
             lambda r: fmt(r["alternative_max_abs_q_diff"], 2),
         ),
         line(
-            f"peak memory above the baseline, {T:g} s / {10 * T:g} s [MB]",
+            f"peak RSS of `simulate --no-plots --no-html`, {T:g} s / {10 * T:g} s [MiB]",
             lambda r: " / ".join(memory(r, k) for k in list(r["memory"])[:2]),
         ),
-        line(f"{long_seconds(first)} s run, log_every 1 / 10 [MB]", long_run),
+        line(f"{long_seconds(first)} s run, log_every 1 / 10 [MiB]", long_run),
     ]
     head = ["figure (median of the repeats)", *(f"{n} ({rows[n]['joints']} joints)" for n in names)]
     return md_table(head, body)

@@ -6,7 +6,7 @@ task is built; those the batch loop runs (:func:`~voltage_asmc.sim.batch.batchab
 are grouped by joint count and time grid and advanced together by
 :func:`~voltage_asmc.sim.batch.run_batch`, at most as many at a time as their logs
 fit in :data:`LOG_BUDGET`; the others run alone on the serial loop. A run that fails
-is recorded with its reason, as :func:`~voltage_asmc.studies.engine.run_one` records
+is recorded with its reason, as :func:`~voltage_asmc.studies.runs.run_one` records
 it, and the others go on.
 
 Records do not depend on the batch size or on the number of workers: every batchable
@@ -27,7 +27,7 @@ from ..sim import batch as sim_batch
 from ..sim import build
 from ..sim.batch import batchable, grid_key, loop_options
 from ..sim.run import located, make_result, run_metrics, simulate
-from .engine import RunRecord, Task, cached_robot, failed, finished, worker_died
+from .runs import RunRecord, Task, cached_robot, failed, finished, run_one, worker_died
 
 #: the largest batch of the automatic size [runs]
 MAX_BATCH = 64
@@ -72,9 +72,12 @@ def run_batch(batch: Batch) -> list[RunRecord]:
 
 
 def batch_died(batch: Batch, reason: str) -> list[RunRecord]:
-    """The records of a batch whose worker process died under it (twice): each run of
-    it failed, with the reason."""
-    return [worker_died(t, reason) for t in batch.tasks]
+    """The records of a batch whose worker process died under it (twice): its runs
+    again one by one, each in a fresh process (:func:`~voltage_asmc.studies.pool.processes`
+    with one worker), so that only a run that kills its process fails, with the reason."""
+    from .pool import processes
+
+    return list(processes(batch.tasks, 1, run_one, worker_died))
 
 
 def run_batch_tasks(tasks: list[Task], progress: BatchProgress | None = None) -> list[RunRecord]:
