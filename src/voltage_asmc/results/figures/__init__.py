@@ -28,27 +28,51 @@ Several runs (:func:`overlay_figures`): ``compare_errors``, ``compare_voltages``
 and ``compare_disturbance`` (see :mod:`.compare`).
 """
 
-from .compare import (
-    compare_disturbance_figure,
-    compare_errors_figure,
-    compare_voltages_figure,
-    overlay_figures,
-)
-from .errors import disturbance_window, error_figure, error_views
-from .files import FORMATS, check_format, compare_figures, save_figures, write_figures
-from .labels import controller_title
-from .run import (
-    PLANT_SIGNALS,
-    controller_states,
-    disturbance_figure,
-    legendre_figure,
-    reference_figure,
-    result_figures,
-    state_matrix_figure,
-    states_figure,
-)
-from .style import COLORS, DASHES, MARKERS, decimate, style
-from .voltages import voltage_figure
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+#: public name -> the submodule that defines it, imported on first access (so that
+#: the report's labels do not load matplotlib for a run without figures)
+_LAZY = {
+    **dict.fromkeys(
+        [
+            "compare_disturbance_figure",
+            "compare_errors_figure",
+            "compare_voltages_figure",
+            "overlay_figures",
+        ],
+        "compare",
+    ),
+    **dict.fromkeys(["disturbance_window", "error_figure", "error_views"], "errors"),
+    **dict.fromkeys(
+        ["FORMATS", "check_format", "compare_figures", "save_figures", "write_figures"], "files"
+    ),
+    "controller_title": "labels",
+    **dict.fromkeys(
+        [
+            "PLANT_SIGNALS",
+            "controller_states",
+            "disturbance_figure",
+            "legendre_figure",
+            "reference_figure",
+            "result_figures",
+            "state_matrix_figure",
+            "states_figure",
+        ],
+        "run",
+    ),
+    **dict.fromkeys(["COLORS", "DASHES", "MARKERS", "decimate", "style"], "style"),
+    "voltage_figure": "voltages",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "COLORS",

@@ -13,10 +13,12 @@ import re
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
-
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
 
 from .facts import Table
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: figure name -> what it shows, in the order a report lists them (claims first)
 CAPTIONS = {
