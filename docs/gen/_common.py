@@ -137,3 +137,23 @@ def write(out: Path, name: str, text: str) -> Path:
     path.write_text(text)
     print(f"written {path}")
     return path
+
+
+def page_main(render, page: Path, script: str, doc: str, argv: list[str] | None = None) -> int:
+    """Command line of a generator that writes one page: write it, or ``--check`` that the
+    committed page equals what ``render()`` gives (exit 1 if stale)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="exit 1 if the page is stale")
+    ap.add_argument("--out", type=Path, default=page)
+    args = ap.parse_args(argv)
+    text = render()
+    if args.check:
+        current = args.out.read_text() if args.out.is_file() else ""
+        if current != text:
+            print(f"{args.out} is stale: run python docs/gen/{script}")
+            return 1
+        return 0
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(f"written {args.out}")
+    return 0

@@ -10,14 +10,13 @@ prints.
 
 from __future__ import annotations
 
-import argparse
 import inspect
 import sys
 import types
 import typing
 from pathlib import Path
 
-from _common import ROOT, ensure_src_on_path
+from _common import ROOT, ensure_src_on_path, page_main
 
 ensure_src_on_path()
 
@@ -126,21 +125,7 @@ def render() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--check", action="store_true", help="exit 1 if the page is stale")
-    ap.add_argument("--out", type=Path, default=PAGE)
-    args = ap.parse_args(argv)
-    text = render()
-    if args.check:
-        current = args.out.read_text() if args.out.is_file() else ""
-        if current != text:
-            print(f"{args.out} is stale: run python docs/gen/cli_reference.py")
-            return 1
-        return 0
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.write_text(text)
-    print(f"written {args.out}")
-    return 0
+    return page_main(render, PAGE, "cli_reference.py", __doc__, argv)
 
 
 if __name__ == "__main__":
