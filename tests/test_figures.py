@@ -368,7 +368,6 @@ def test_simulate_command_writes_figures_and_animation(tmp_path, scara_config):
         "config.yaml",
         "metrics.json",
         "report.html",
-        "timeseries.csv",
         "timeseries.npz",
     ]
 

@@ -7,9 +7,9 @@ from typing import Annotated
 
 import typer
 
-from ..studies.compare import DEFAULT_CONTROLLERS
+from ..studies import DEFAULT_CONTROLLERS
 from .console import err
-from .options import ForceOption, FormatOption, SetOption
+from .options import CsvOption, ForceOption, FormatOption, SetOption
 
 
 def compare(
@@ -35,11 +35,11 @@ def compare(
         bool, typer.Option("--no-plots", metavar="", help="Do not write figures.")
     ] = False,
     force: ForceOption = False,
+    csv: CsvOption = False,
 ) -> None:
     """Run several controllers on the same setup; write one result folder each,
     comparison.csv, comparison.md and report.html, and print that table (Markdown,
     on stdout)."""
-    from ..results.figures import check_format
     from ..results.outputs import check_output
     from ..sim import load_config
     from ..studies.compare import (
@@ -50,7 +50,10 @@ def compare(
     )
     from .progress import DelayedProgress
 
-    check_format(fmt)
+    if not no_plots:  # the figure modules (matplotlib) only when figures are drawn
+        from ..results.figures import check_format
+
+        check_format(fmt)
     names = parse_controllers(controllers)
     cfg = load_config(config, overrides)
     target = check_output(
@@ -72,7 +75,7 @@ def compare(
             bar.close()
     title = f"{', '.join(names)} on {config}"
     folder = write_comparison(
-        results, target, title=title, fmt=None if no_plots else fmt, force=force
+        results, target, title=title, fmt=None if no_plots else fmt, force=force, csv=csv
     )
     # stdout is exactly comparison.md (so `compare ... > table.md` is the same file)
     typer.echo((folder / "comparison.md").read_text(), nl=False)

@@ -36,3 +36,18 @@ FpsOption = Annotated[
         "--fps", metavar="N", help="Frames per second of the animation.", min=0.1, max=240
     ),
 ]
+
+BatchSizeOption = Annotated[
+    int | None,
+    typer.Option(
+        "--batch-size",
+        min=1,
+        metavar="N",
+        help="Runs advanced together in one process (default: automatic; 1: one at a time).",
+    ),
+]
+
+CsvOption = Annotated[
+    bool,
+    typer.Option("--csv", metavar="", help="Also write DIR/timeseries.csv (every signal as text)."),
+]

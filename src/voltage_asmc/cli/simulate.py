@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_warnings, print_wide
-from .options import ForceOption, FormatOption, FpsOption, SetOption
+from .options import CsvOption, ForceOption, FormatOption, FpsOption, SetOption
 
 
 def simulate(
@@ -31,10 +31,10 @@ def simulate(
     ] = False,
     fps: FpsOption = 30.0,
     force: ForceOption = False,
+    csv: CsvOption = False,
 ) -> None:
-    """Run one closed-loop simulation and write config.yaml, timeseries.{npz,csv},
-    metrics.json, figures/, animation.html and report.html (open it first)."""
-    from ..results.figures import check_format
+    """Run one closed-loop simulation and write config.yaml, timeseries.npz (and .csv
+    with --csv), metrics.json, figures/, animation.html and report.html (open it first)."""
     from ..results.folder import output_dir, write_run_folder
     from ..results.outputs import check_output
     from ..sim import build, load_config
@@ -42,7 +42,10 @@ def simulate(
     from .progress import DelayedProgress
     from .tables import metrics_table
 
-    check_format(fmt)
+    if not no_plots:  # the figure modules (matplotlib) only when figures are drawn
+        from ..results.figures import check_format
+
+        check_format(fmt)
     cfg = load_config(config, overrides)
     setup = build(cfg)
     target = check_output(out_dir if out_dir is not None else output_dir(cfg), "simulate", force)
@@ -56,6 +59,7 @@ def simulate(
         fmt=None if no_plots else fmt,
         fps=None if no_html else fps,
         force=force,
+        csv=csv,
     )
     m = result.metrics
     title = f"{m['controller']} on {config} ({m['wall_time_s']:.2f} s)"

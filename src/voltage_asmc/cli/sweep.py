@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import SetOption
+from .options import BatchSizeOption, SetOption
 
 _Resume = Annotated[
     bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
@@ -68,6 +68,7 @@ def sweep(
         ),
     ] = "rms_error_steady",
     overrides: SetOption = None,
+    batch_size: BatchSizeOption = None,
 ) -> None:
     """Run a grid / Monte Carlo sweep; write DIR/sweep.csv, summary.md, summary.png,
     report.html."""
@@ -90,6 +91,7 @@ def sweep(
                 metric=metric,
                 progress=bar,
                 retry_failed=retry_failed,
+                batch_size=batch_size,
             )
     except KeyboardInterrupt:
         raise SweepInterrupted() from None

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import ForceOption
+from .options import BatchSizeOption, ForceOption
 
 
 def tune(
@@ -55,6 +55,7 @@ def tune(
         ),
     ] = None,
     force: ForceOption = False,
+    batch_size: BatchSizeOption = None,
 ) -> None:
     """Tune the gains of the tune: section with Optuna; write DIR/trials.csv and
     DIR/best.yaml (the config with the best gains) and print the best cost."""
@@ -75,6 +76,7 @@ def tune(
                 scheduler=scheduler,
                 progress=bar,
                 force=force,
+                batch_size=batch_size,
             )
     except KeyboardInterrupt:
         raise TuneInterrupted(storage) from None

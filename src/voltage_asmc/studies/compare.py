@@ -33,6 +33,7 @@ from ..errors import ConfigError, SimulationError
 from ..results.atomic import atomic_dir
 from ..results.folder import output_dir, write_run
 from ..results.result import Result
+from . import DEFAULT_CONTROLLERS
 from .compare_report import BETTER, comparison_csv, comparison_markdown, comparison_rows
 from .engine import RunRecord, Task, cached_robot, run_tasks
 
@@ -49,8 +50,6 @@ __all__ = [
     "write_comparison",
 ]
 
-#: the paper's comparison (Section V): proposed controller, eq. (32), eqs. (33)-(34)
-DEFAULT_CONTROLLERS: tuple[str, ...] = ("asmc", "smc", "dsmc")
 
 #: progress callback: (controller name, samples done, samples total)
 CompareProgress = Callable[[str, int, int], None]
@@ -137,7 +136,9 @@ def run_comparison(
             progress(order[run_id], done, total)
 
     results: dict[str, Result] = {}
-    for record in run_tasks(tasks, jobs=1, progress=report):
+    # each controller alone on the serial loop: its Result is the very one of `simulate`
+    # (a batch of different control laws gains nothing over running them one by one)
+    for record in run_tasks(tasks, jobs=1, progress=report, batch_size=1):
         if not record.ok:
             raise _failure(order[record.run_id], record) from None
         results[order[record.run_id]] = record.result
@@ -150,24 +151,28 @@ def write_comparison(
     title: str | None = None,
     fmt: str | None = "png",
     force: bool = True,
+    csv: bool = False,
 ) -> Path:
     """Write every result folder, comparison.csv, comparison.md and report.html into
     ``folder``; with ``fmt`` (png | svg | pdf; ``None`` for none) also each run's
-    figures in ``<name>/figures/`` and the overlays of all runs in ``figures/``.
+    figures in ``<name>/figures/`` and the overlays of all runs in ``figures/``; with
+    ``csv`` each run's ``timeseries.csv``.
 
     All or nothing: everything is written into a temporary folder that then
     replaces ``folder``, which may be a previous result only (with ``force``;
     :func:`voltage_asmc.results.atomic.atomic_dir`). Returns the resolved folder.
     """
-    from ..results.figures import compare_figures
     from ..results.report import write_report
 
     markdown = comparison_markdown(results, title)
     with atomic_dir(folder, "compare", force) as tmp:
         for name, result in results.items():
             (tmp / name).mkdir()
-            write_run(result, tmp / name, fmt=fmt, fps=None)  # as simulate, without the animation
+            # as simulate, without the animation
+            write_run(result, tmp / name, fmt=fmt, fps=None, csv=csv)
         if fmt is not None:
+            from ..results.figures import compare_figures
+
             compare_figures(results, tmp / "figures", fmt)
         (tmp / "comparison.csv").write_text(comparison_csv(results))
         (tmp / "comparison.md").write_text(markdown)
