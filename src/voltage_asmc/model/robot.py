@@ -4,8 +4,9 @@ Pinocchio is the single source of kinematics and dynamics: D(q) from CRBA,
 C(q, q_dot) q_dot + G(q) from ``nonLinearEffects``, G(q) from
 ``computeGeneralizedGravity`` and forward dynamics from ABA. The actuated
 joints can be chosen; the others are locked through Pinocchio's reduced model.
-yourdfpy is used only to give useful messages for a broken URDF and to find
-mimic joints and visual meshes before Pinocchio sees the file.
+The URDF's tree is read first (lxml; yourdfpy for a file that is not plainly well
+formed) to give useful messages for a broken URDF and to find mimic joints and
+visual meshes before Pinocchio sees the file.
 """
 
 from __future__ import annotations
@@ -88,9 +89,9 @@ class Robot:
                 f"URDF {self.urdf} has no movable joint (only fixed ones): nothing to actuate",
                 field,
             )
-        mimic = {j.name for j in parsed.robot.joints if j.mimic is not None}
+        mimic = {j.name for j in parsed.joints if j.mimic is not None}
         self.full_model = full
-        self.inertia_problems = inertia_problems(parsed.robot)
+        self.inertia_problems = inertia_problems(parsed)
         chosen = _choose(full, joints, locked or {}, mimic)
         self.model = _reduced(full, chosen, locked or {})
         self.joints = _joint_infos(self.model, limits or {})

@@ -3,7 +3,8 @@
 Pinocchio reports a missing file, malformed XML, an unknown link or a joint without
 limits all as "does not contain a valid URDF model" (the reason goes to the C++
 stderr), and yourdfpy and lxml print their own lines. :func:`check_urdf` reads the
-file with lxml and yourdfpy with their output captured, and raises one
+file with lxml (and a file that is not plainly well formed with yourdfpy, its output
+captured), and raises one
 :class:`~voltage_asmc.errors.RobotError` naming the problem (the XML line, the joint,
 the link); :func:`build_pinocchio` puts Pinocchio's own reason into the message.
 
@@ -27,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import RobotError
+from .urdf_read import read_clean
 
 #: Pinocchio joint short names -> our joint types.
 JOINT_TYPES = {
@@ -101,8 +103,8 @@ def _resolve_mesh(filename: str, urdf: Path, package_dirs: list[Path]) -> Path |
     return p if p.is_file() else None
 
 
-def _check_xml(urdf: Path, field: str) -> None:
-    """The file is a UTF-8 XML document whose root element is <robot>."""
+def _check_xml(urdf: Path, field: str) -> Any:
+    """The file is a UTF-8 XML document whose root element is <robot> (returned)."""
     from lxml import etree
 
     head = urdf.open("rb").read(4)
@@ -121,6 +123,7 @@ def _check_xml(urdf: Path, field: str) -> None:
         raise RobotError(
             f"URDF {urdf} is not a URDF: its root element is <{root.tag}>, not <robot>", field
         )
+    return root
 
 
 def _check_tree(robot: Any, urdf: Path, field: str) -> None:
@@ -182,7 +185,8 @@ def _check_masses(robot: Any, urdf: Path, field: str) -> None:
 
 
 def inertia_problems(robot: Any) -> list[str]:
-    """The links of a yourdfpy robot whose rotational inertia no rigid body can have.
+    """The links of a URDF tree (:func:`check_urdf`) whose rotational inertia no rigid
+    body can have.
 
     A link's inertia tensor about its COM [kg m^2] must be positive semi-definite and
     its principal moments must satisfy the triangle inequality I1 + I2 >= I3.
@@ -210,18 +214,42 @@ def inertia_problems(robot: Any) -> list[str]:
 
 
 def check_urdf(urdf: Path, package_dirs: list[Path], field: str = "robot.urdf") -> Any:
-    """Parse ``urdf`` with yourdfpy and return it, or raise a clear :class:`RobotError`.
+    """Read ``urdf``'s tree and return it (``.links``, ``.joints`` as yourdfpy's
+    ``URDF.robot``), or raise a clear :class:`RobotError`.
 
     Catches: a missing file, malformed, empty or non-URDF XML, a UTF-16 file, an invalid
     model (unknown links, a joint without limits, ...), links that are not one tree, a
-    non-finite or negative mass, and a visual mesh that does not exist. What lxml and
-    yourdfpy print is captured, not shown.
+    non-finite or negative mass, and a visual mesh that does not exist. A plainly well
+    formed file is read with lxml alone (:func:`~voltage_asmc.model.urdf_read.read_clean`);
+    any other is parsed by yourdfpy, whose complaint the message carries (what lxml and
+    yourdfpy print is captured, not shown).
     """
-    import yourdfpy
-
     if not urdf.is_file():
         raise RobotError(f"URDF file not found: {urdf}", field)
-    _check_xml(urdf, field)
+    tree = read_clean(_check_xml(urdf, field))
+    if tree is None:
+        tree = _parse_yourdfpy(urdf, field)
+    _check_tree(tree, urdf, field)
+    _check_masses(tree, urdf, field)
+    for link in tree.links:
+        for visual in link.visuals:
+            mesh = visual.geometry.mesh if visual.geometry is not None else None
+            if mesh is not None and _resolve_mesh(mesh.filename, urdf, package_dirs) is None:
+                searched = ", ".join(str(d) for d in package_dirs) or "(no package dirs)"
+                raise RobotError(
+                    f"mesh '{mesh.filename}' of link '{link.name}' in {urdf} not found "
+                    f"(relative paths are taken from the URDF's folder; package:// paths "
+                    f"are searched in {searched})",
+                    field,
+                )
+    return tree
+
+
+def _parse_yourdfpy(urdf: Path, field: str) -> Any:
+    """yourdfpy's reading of a URDF that is not plainly well formed (its ``URDF.robot``),
+    or its reason as a RobotError."""
+    import yourdfpy
+
     with captured_stderr() as printed:
         try:
             robot = yourdfpy.URDF.load(
@@ -241,20 +269,7 @@ def check_urdf(urdf: Path, package_dirs: list[Path], field: str = "robot.urdf") 
     if not valid:
         reasons = "; ".join(str(e) for e in robot.errors[:5])
         raise RobotError(f"URDF {urdf} is not a valid robot model: {reasons}", field)
-    _check_tree(robot.robot, urdf, field)
-    _check_masses(robot.robot, urdf, field)
-    for link in robot.robot.links:
-        for visual in link.visuals:
-            mesh = visual.geometry.mesh if visual.geometry is not None else None
-            if mesh is not None and _resolve_mesh(mesh.filename, urdf, package_dirs) is None:
-                searched = ", ".join(str(d) for d in package_dirs) or "(no package dirs)"
-                raise RobotError(
-                    f"mesh '{mesh.filename}' of link '{link.name}' in {urdf} not found "
-                    f"(relative paths are taken from the URDF's folder; package:// paths "
-                    f"are searched in {searched})",
-                    field,
-                )
-    return robot
+    return robot.robot
 
 
 def build_pinocchio(urdf: Path, field: str) -> pin.Model:

@@ -1,0 +1,113 @@
+"""model/urdf_read.py: the lxml reading of a URDF vouches only for files yourdfpy
+accepts, and then says what yourdfpy says (links, joints, inertials, meshes, mimic)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import yourdfpy
+from lxml import etree
+
+from edge_corpus import ROOT
+from test_edges_robot import BROKEN, INERTIA1, JOINT1, LIMIT1, SCARA_URDF
+from voltage_asmc.model.erd import example_robot_data_urdfs
+from voltage_asmc.model.urdf_read import read_clean
+
+#: URDF texts that are well formed XML but that the reading must leave to yourdfpy
+UNCLEAN = {
+    "no robot name": SCARA_URDF.replace('<robot name="scara">', "<robot>"),
+    "joint without name": SCARA_URDF.replace(JOINT1, '<joint type="revolute">'),
+    "limit without effort": SCARA_URDF.replace(LIMIT1, LIMIT1.replace('effort="500" ', "")),
+    "limit without lower": SCARA_URDF.replace(LIMIT1, LIMIT1.replace('lower="-2.6" ', "")),
+    "two-number origin": SCARA_URDF.replace('xyz="0 0 0"', 'xyz="0 0"', 1),
+    "word in an axis": SCARA_URDF.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 0 z"/>', 1),
+    "inertia without izz": SCARA_URDF.replace(INERTIA1, INERTIA1.replace(' izz="0.108355"', "")),
+    "geometry with two shapes": SCARA_URDF.replace(
+        "<geometry>", '<geometry><sphere radius="0.1"/>', 1
+    ),
+    "mesh without filename": SCARA_URDF.replace(
+        "<geometry>", "<geometry><mesh/></geometry><geometry>", 1
+    ),
+}
+
+
+def _urdfs() -> dict[str, bytes]:
+    out = {"scara": SCARA_URDF.encode()}
+    for k, (text, _) in BROKEN.items():
+        out[f"broken: {k}"] = text if isinstance(text, bytes) else text.encode()
+    out.update({f"unclean: {k}": v.encode() for k, v in UNCLEAN.items()})
+    for name, path in example_robot_data_urdfs().items():
+        out[f"erd: {name}"] = path.read_bytes()
+    return out
+
+
+URDFS = _urdfs()
+
+
+def _parse(text: bytes):
+    try:
+        root = etree.fromstring(text, etree.XMLParser(resolve_entities=False))
+    except etree.XMLSyntaxError:
+        return None
+    return root if root.tag == "robot" else None
+
+
+def _yourdfpy(tmp_path, text: bytes):
+    path = tmp_path / "robot.urdf"
+    path.write_bytes(text)
+    robot = yourdfpy.URDF.load(
+        str(path), load_meshes=False, build_scene_graph=False, build_collision_scene_graph=False
+    )
+    return robot
+
+
+def test_the_shipped_scara_is_read_without_yourdfpy():
+    tree = read_clean(_parse(SCARA_URDF.encode()))
+    assert tree is not None
+    assert [j.name for j in tree.joints] == ["joint1", "joint2", "joint3", "tool_joint"]
+
+
+@pytest.mark.parametrize("name", sorted(UNCLEAN))
+def test_what_is_not_plainly_well_formed_is_left_to_yourdfpy(name):
+    assert _parse(UNCLEAN[name].encode()) is not None  # well formed XML ...
+    assert read_clean(_parse(UNCLEAN[name].encode())) is None  # ... but not vouched for
+
+
+@pytest.mark.parametrize("name", sorted(URDFS))
+def test_a_clean_reading_agrees_with_yourdfpy(name, tmp_path):
+    """Whenever the reading vouches for a file, yourdfpy loads and validates it and finds
+    the same links, inertials [kg, kg m^2], visual meshes, joints and mimic joints."""
+    root = _parse(URDFS[name])
+    tree = None if root is None else read_clean(root)
+    if tree is None:
+        pytest.skip("left to yourdfpy")
+    robot = _yourdfpy(tmp_path, URDFS[name])
+    assert robot.validate(), robot.errors
+    theirs = robot.robot
+    assert tree.name == theirs.name
+    assert [lk.name for lk in tree.links] == [lk.name for lk in theirs.links]
+    for ours, their in zip(tree.links, theirs.links, strict=True):
+        assert (ours.inertial is None) == (their.inertial is None)
+        if ours.inertial is not None:
+            np.testing.assert_array_equal(ours.inertial.mass, their.inertial.mass)
+            np.testing.assert_array_equal(ours.inertial.inertia, their.inertial.inertia)
+        meshes = [v.geometry.mesh and v.geometry.mesh.filename for v in their.visuals]
+        assert [v.geometry.mesh and v.geometry.mesh.filename for v in ours.visuals] == meshes
+    fields = ("name", "type", "parent", "child")
+    assert [[getattr(j, f) for f in fields] for j in tree.joints] == [
+        [getattr(j, f) for f in fields] for j in theirs.joints
+    ]
+    assert [j.mimic for j in tree.joints] == [j.mimic and j.mimic.joint for j in theirs.joints]
+
+
+def test_loading_the_scara_does_not_import_yourdfpy_or_trimesh():
+    code = (
+        "import sys, voltage_asmc as va; from voltage_asmc.sim import build; "
+        f"build(va.load_config({str(ROOT / 'configs' / 'scara.yaml')!r})); "
+        "print(sorted(m for m in ('yourdfpy', 'trimesh') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
