@@ -16,6 +16,7 @@ from voltage_asmc.results.animation import write_animation
 from voltage_asmc.results.figures import write_figures
 from voltage_asmc.results.report import report_html, report_kind, write_report
 from voltage_asmc.results.report.ranking import ranks
+from voltage_asmc.studies.sweep_figure import write_png
 from voltage_asmc.studies.sweep_summary import GroupStats, write_summary
 
 SHORT = ["simulation.duration=1.5", "disturbance.start=0.5", "disturbance.width=0.5"]
@@ -152,6 +153,7 @@ def test_sweep_report(tmp_path, root):
     rows = [{"run_id": str(i), "status": "ok", "error": ""} for i in range(2)]
     (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(sw.identity(), sort_keys=False))
     write_summary(tmp_path, stats, rows, sw, "rms_error_steady", joints, units)
+    write_png(tmp_path / "summary.png", stats, "rms_error_steady", joints, units)
     path = write_report(tmp_path)
     html = path.read_text()
     assert report_kind(tmp_path) == "sweep"

@@ -1,4 +1,5 @@
-"""The sweep summary figure: points for small groups, boxes for large ones, units."""
+"""studies/sweep_figure.py: the strip (points for small groups, boxes for large ones)
+and the map of a two-key grid (medians per cell, failed cells, the best cell), units."""
 
 from __future__ import annotations
 
@@ -6,16 +7,17 @@ import warnings
 
 import numpy as np
 import pytest
-from matplotlib.collections import LineCollection
+from matplotlib.collections import LineCollection, QuadMesh
+from matplotlib.colors import LogNorm
 from matplotlib.patches import PathPatch
 
-from voltage_asmc.studies.sweep_summary import (
+from voltage_asmc.studies.sweep_figure import (
     BOX_MIN_SAMPLES,
-    GroupStats,
-    boxplot,
     key_label,
     summary_figure,
+    write_png,
 )
+from voltage_asmc.studies.sweep_summary import GroupStats
 
 JOINTS = ["joint1", "joint2", "joint3"]
 UNITS = ["rad", "rad", "m"]
@@ -83,7 +85,7 @@ def test_failed_group_is_marked(tmp_path):
     ]
     fig = summary_figure(stats, "rms_error_steady", JOINTS, UNITS)
     assert any(t.get_text() == "failed" for t in fig.axes[0].texts)
-    boxplot(tmp_path / "summary.png", stats, "rms_error_steady", JOINTS, UNITS)
+    write_png(tmp_path / "summary.png", stats, "rms_error_steady", JOINTS, UNITS)
     assert (tmp_path / "summary.png").read_bytes().startswith(b"\x89PNG")
 
 
@@ -98,3 +100,77 @@ def test_failed_group_is_marked(tmp_path):
 )
 def test_key_labels(key, label):
     assert key_label(key) == label
+
+
+LAMBDAS, THETAS = ["5", "10", "20"], ["100", "1000"]
+
+
+def grid(controllers=("asmc",), failed_cell=None, span=10.0) -> list[GroupStats]:
+    """A lambda x theta grid, one run per cell; the metric of cell (lambda i, theta k)
+    of controller c and joint j is (1 + i + 3 k) (1 + c) (j + 1) / span-scaled."""
+    out = []
+    for c, name in enumerate(controllers):
+        for i, lam in enumerate(LAMBDAS):
+            for k, theta in enumerate(THETAS):
+                values = {"controller.lambda": lam, "controller.theta": theta}
+                if (name, lam, theta) == failed_cell:
+                    out.append(GroupStats(name, values, 1, 1, np.empty((0, 3))))
+                    continue
+                base = (1 + i + 3 * k) * (1 + c) * span ** (i / 2)
+                out.append(GroupStats(name, values, 1, 0, base * np.array([[1.0, 2.0, 3.0]])))
+    return out
+
+
+def meshes(ax) -> list[QuadMesh]:
+    """The cells of a map panel (a colour bar's own mesh is not a panel's)."""
+    if ax.get_label() == "<colorbar>":
+        return []
+    return [c for c in ax.collections if isinstance(c, QuadMesh)]
+
+
+def test_a_two_key_grid_is_a_map_of_cells():
+    stats = grid(("asmc", "smc"))
+    fig = summary_figure(stats, "rms_error_steady", JOINTS, UNITS)
+    panels = [ax for ax in fig.axes if meshes(ax)]
+    assert len(panels) == 2 * 3  # controllers x joints
+    first = panels[0]
+    (mesh,) = meshes(first)
+    # cell (theta k, lambda i): rows are the second key, columns the first
+    expected = np.array([[(1 + i + 3 * k) * 10.0 ** (i / 2) for i in range(3)] for k in range(2)])
+    np.testing.assert_allclose(mesh.get_array().reshape(2, 3), expected)
+    bottom = panels[3]  # the last controller's row carries the x ticks
+    assert [t.get_text() for t in bottom.get_xticklabels()] == LAMBDAS
+    assert bottom.get_xlabel() == "controller.lambda [1/s]"
+    assert [t.get_text() for t in first.get_yticklabels()] == THETAS
+    assert first.get_title(loc="left") == "joint1"
+    assert "controller.theta" in first.get_ylabel() and "Proposed ASMC" in first.get_ylabel()
+    bars = [ax for ax in fig.axes if not meshes(ax)]
+    labels = [f"{j} [{u}]" for j, u in zip(JOINTS, UNITS, strict=True)]
+    assert [b.get_xlabel() for b in bars] == labels
+    # one colour scale per joint column, shared by the controllers
+    norms = {id(meshes(ax)[0].norm) for ax in panels[::3]}
+    assert len(norms) == 1
+
+
+def test_the_map_rings_the_lowest_cell_and_crosses_failed_ones():
+    stats = grid(failed_cell=("asmc", "20", "1000"))
+    fig = summary_figure(stats, "rms_error_steady", JOINTS, UNITS)
+    ax = [ax for ax in fig.axes if meshes(ax)][0]
+    marks = {ln.get_marker(): (ln.get_xdata(), ln.get_ydata()) for ln in ax.get_lines()}
+    np.testing.assert_array_equal(marks["x"], ([2.5], [1.5]))  # lambda 20, theta 1000
+    np.testing.assert_array_equal(marks["o"], ([0.5], [0.5]))  # the lowest: lambda 5, theta 100
+    assert np.ma.getmaskarray(meshes(ax)[0].get_array()).reshape(2, 3)[1, 2]  # no colour
+
+
+@pytest.mark.parametrize(("span", "log"), [(10.0, False), (1e3, True)])
+def test_the_map_is_logarithmic_when_medians_span_decades(span, log):
+    fig = summary_figure(grid(span=span), "rms_error_steady", JOINTS, UNITS)
+    ax = [ax for ax in fig.axes if meshes(ax)][0]
+    assert isinstance(meshes(ax)[0].norm, LogNorm) is log
+
+
+def test_one_key_and_many_keys_stay_strips():
+    one = [GroupStats("asmc", {"controller.lambda": v}, 1, 0, np.ones((1, 3))) for v in LAMBDAS]
+    fig = summary_figure(one, "rms_error_steady", JOINTS, UNITS)
+    assert not any(meshes(ax) for ax in fig.axes)
+    assert points(fig.axes[0]) == 3

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from voltage_asmc.studies.sweep_figure import write_png
 from voltage_asmc.studies.sweep_spec import load_sweep
 from voltage_asmc.studies.sweep_summary import markdown, summarize, write_summary
 
@@ -92,12 +93,13 @@ def test_markdown_table_and_failed_runs(sweep):
     assert "x" * 297 + "..." in long and "x" * 298 not in long  # cut at 300 characters
 
 
-def test_write_summary_writes_both_files(sweep, tmp_path):
+def test_write_summary_and_its_figure(sweep, tmp_path):
     stats = summarize(ROWS, sweep.grid_keys, "asmc", "iae", JOINTS)
     out = tmp_path / "out"
     out.mkdir()
     write_summary(out, stats, ROWS, sweep, "iae", JOINTS, UNITS)
     assert (out / "summary.md").read_text() == markdown(stats, ROWS, sweep, "iae", JOINTS, UNITS)
+    write_png(out / "summary.png", stats, "iae", JOINTS, UNITS)
     png = (out / "summary.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
     assert sorted(p.name for p in out.iterdir()) == ["summary.md", "summary.png"]  # no temp left

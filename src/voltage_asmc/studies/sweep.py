@@ -34,7 +34,7 @@ of runs (``batch_size``, default automatic) that it advances together
 data plus the runs' values, builds the robot itself and caches it per process; no
 Pinocchio object crosses a process boundary. The parent writes one CSV row per finished run
 (:mod:`voltage_asmc.studies.sweep_table`) and the summary at the end
-(:mod:`voltage_asmc.studies.sweep_summary`).
+(:mod:`voltage_asmc.studies.sweep_summary`, its figure :mod:`voltage_asmc.studies.sweep_figure`).
 """
 
 from __future__ import annotations
@@ -179,6 +179,7 @@ def _run(
     robot: Robot,
 ) -> SweepOutcome:
     from ..results.report import write_report
+    from .sweep_figure import write_png
     from .sweep_summary import summarize, write_summary
     from .sweep_table import SweepTable, header, record_row
 
@@ -205,6 +206,7 @@ def _run(
     rows = table.finish()  # sorted by run id, rewritten atomically
     stats = summarize(rows, sw.grid_keys, controller_type(sw.base_data), metric, joints)
     write_summary(out, stats, rows, sw, metric, joints, units)
+    write_png(out / "summary.png", stats, metric, joints, units)
     write_report(out)
     ok = sum(r["status"] == "ok" for r in rows)
     return SweepOutcome(out, total, len(done), ok, len(rows) - ok, metric, joints, stats)
