@@ -208,7 +208,7 @@ def test_aba_of_a_batch_is_each_runs_own_bit_for_bit(scara_config, monkeypatch):
     rng = np.random.default_rng(2)
     q, v, tau = (rng.normal(0, 0.5, (6, 3)) for _ in range(3))
     a = np.zeros((6, 3))
-    BatchABA.solve(*aba.calls(q, v, tau, a))
+    aba.solver(q, v, tau, a)()
     for b, s in enumerate(setups):
         alone = pin.aba(s.plant.model, s.plant.data, q[b], v[b], tau[b], pin.Convention.WORLD)
         np.testing.assert_array_equal(a[b], alone)

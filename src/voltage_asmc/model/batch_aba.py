@@ -11,7 +11,8 @@ a run's numbers do not depend on the runs it is grouped with.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from functools import partial
 
 import numpy as np
 import pinocchio as pin
@@ -87,22 +88,29 @@ class BatchABA:
             self.groups.append((chunk[0], chunk[-1] + 1, "joint"))
             self._solvers.append((model, model.createData()))
 
-    def calls(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, a: np.ndarray):
-        """The calls that write q_ddot of state (q, v, tau) into ``a`` (all (B, n),
-        C-ordered): (abaInParallel arguments, aba arguments and outputs)."""
-        pooled, joint = [], []
+    def solver(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, a: np.ndarray
+    ) -> Callable[[], None]:
+        """A call without arguments that writes q_ddot of state (q, v, tau) into ``a``
+        (all (B, n) C-ordered arrays, read and written in place at every call): one
+        bound Pinocchio call per group (a batch of one model: a single
+        ``abaInParallel``)."""
+        calls = []
         for (start, stop, kind), solver in zip(self.groups, self._solvers, strict=True):
             rows = [x[start:stop] for x in (q, v, tau, a)]
-            if kind == "pool":
-                pooled.append((1, *solver, *(x.T for x in rows)))
+            if kind == "pool":  # columns are states: the transposes are Eigen's layout
+                calls.append(partial(pin.abaInParallel, 1, *solver, *(x.T for x in rows)))
             else:
-                joint.append((*solver, *(x.reshape(-1) for x in rows)))
-        return pooled, joint
+                calls.append(partial(_joint_aba, *solver, *(x.reshape(-1) for x in rows)))
+        if len(calls) == 1:
+            return calls[0]
+        return partial(_each, calls)
 
-    @staticmethod
-    def solve(pooled: list, joint: list) -> None:
-        """Make the :meth:`calls`."""
-        for args in pooled:
-            pin.abaInParallel(*args)
-        for model, data, q, v, tau, a in joint:
-            a[:] = pin.aba(model, data, q, v, tau, _WORLD)
+
+def _joint_aba(model: pin.Model, data: pin.Data, q, v, tau, a: np.ndarray) -> None:
+    a[:] = pin.aba(model, data, q, v, tau, _WORLD)
+
+
+def _each(calls: list[Callable[[], None]]) -> None:
+    for call in calls:
+        call()

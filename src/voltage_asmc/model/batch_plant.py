@@ -124,7 +124,7 @@ class BatchElectricRobot:
         self._at_x = self._stage_args(self.X, self._acc_K)
 
     def _stage_args(self, Z: np.ndarray, K: np.ndarray) -> tuple:
-        return (Z[V : ONE + 1][None], K[0::2], *self.aba.calls(Z[Q], Z[V], K[TAU], K[V]))
+        return (Z[V : ONE + 1][None], K[0::2], self.aba.solver(Z[Q], Z[V], K[TAU], K[V]))
 
     def set_input(self, U: np.ndarray) -> None:
         """Hold the applied voltages U (B, n) [V]."""
@@ -182,10 +182,10 @@ class BatchElectricRobot:
             np.add.reduce(T4, axis=0, out=total)
             add(x3, total, out=x3)
 
-    def _stage(self, Z, P, pooled, joint, aba: bool = True) -> None:
+    def _stage(self, Z, P, solve, aba: bool = True) -> None:
         """One stage derivative: the linear blocks, then ABA (see the module)."""
         T = self._T
         np.multiply(self.C, Z, out=T)
         np.add.reduce(T, axis=1, out=P)  # (C0 z0 + C1 z1) + C2 z2, in that order
         if aba:
-            BatchABA.solve(pooled, joint)
+            solve()
