@@ -16,6 +16,7 @@ import pytest
 import yaml
 
 import voltage_asmc as va
+from test_engine import comparable
 from voltage_asmc.cli import main
 from voltage_asmc.studies import batch_runs
 from voltage_asmc.studies.batch_runs import batch_size, plan, run_batch_tasks
@@ -53,13 +54,6 @@ def base(tmp_path_factory) -> tuple[dict, str]:
 def tasks(base, **kw) -> list[Task]:
     data, source = base
     return [Task(i, data, source, v, **kw) for i, v in VALUES.items()]
-
-
-def comparable(records) -> list[tuple]:
-    return [
-        (r.run_id, r.status, r.error, r.metrics, type(r.exception).__name__)
-        for r in sorted(records, key=lambda r: r.run_id)
-    ]
 
 
 @pytest.fixture(scope="module")

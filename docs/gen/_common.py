@@ -9,10 +9,13 @@ says what was measured, the command that reproduces it and the class of machine.
 from __future__ import annotations
 
 import argparse
+import csv
 import inspect
 import os
 import platform
+import subprocess
 import sys
+import time
 from collections.abc import Iterable, Sequence
 from importlib import metadata
 from pathlib import Path
@@ -157,3 +160,18 @@ def page_main(render, page: Path, script: str, doc: str, argv: list[str] | None 
     args.out.write_text(text)
     print(f"written {args.out}")
     return 0
+
+
+def run_cli(args: Sequence[str], csv_path: Path) -> tuple[list[dict[str, str]], float]:
+    """``voltage-asmc ARGS`` in a fresh interpreter from the checkout (start-up included
+    in the wall time [s]); (rows of the CSV it wrote at ``csv_path``, wall). A failed
+    command stops the generator with its stderr."""
+    cmd = [sys.executable, "-m", "voltage_asmc.cli", *args]
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    start = time.perf_counter()
+    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
+    with open(csv_path, newline="") as f:
+        return list(csv.DictReader(f)), wall

@@ -16,17 +16,13 @@ pulse from 1 s to 1.5 s) and 3 Monte Carlo samples instead of 100.
 
 from __future__ import annotations
 
-import csv
-import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 import yaml
-from _common import ROOT, fmt, md_table, parser, provenance, write
+from _common import ROOT, fmt, md_table, parser, provenance, run_cli, write
 
 DISTURBANCE = ROOT / "configs" / "sweep-disturbance.yaml"
 MONTECARLO = ROOT / "configs" / "montecarlo-scara.yaml"
@@ -57,16 +53,8 @@ def sweep_file(path: Path, folder: Path, quick: bool) -> Path:
 
 def run_sweep(path: Path, out: Path, jobs: int) -> tuple[list[dict[str, str]], float]:
     """``voltage-asmc sweep PATH --jobs N --out OUT``; (rows of sweep.csv, wall [s])."""
-    cmd = [sys.executable, "-m", "voltage_asmc.cli", "sweep", str(path), "--jobs", str(jobs)]
-    cmd += ["--out", str(out)]
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    start = time.perf_counter()
-    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
-    wall = time.perf_counter() - start
-    if done.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
-    with open(out / "sweep.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
+    args = ["sweep", str(path), "--jobs", str(jobs), "--out", str(out)]
+    rows, wall = run_cli(args, out / "sweep.csv")
     failed = [r for r in rows if r["status"] != "ok"]
     if failed:
         raise SystemExit(f"{len(failed)} runs of {path.name} failed: {failed[0]['error']}")

@@ -13,16 +13,22 @@ gains against the paper's on the full run).
 
 from __future__ import annotations
 
-import csv
-import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import yaml
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, per_joint, provenance, write
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    fmt,
+    md_table,
+    parser,
+    per_joint,
+    provenance,
+    run_cli,
+    write,
+)
 
 ensure_src_on_path()
 
@@ -52,16 +58,8 @@ def config_file(folder: Path, quick: bool) -> Path:
 
 def run_tune(config: Path, out: Path, jobs: int) -> tuple[list[dict[str, str]], float]:
     """``voltage-asmc tune CONFIG --jobs N --out OUT``; (rows of trials.csv, wall [s])."""
-    cmd = [sys.executable, "-m", "voltage_asmc.cli", "tune", str(config), "--jobs", str(jobs)]
-    cmd += ["--out", str(out)]
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    start = time.perf_counter()
-    done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
-    wall = time.perf_counter() - start
-    if done.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
-    with open(out / "trials.csv", newline="") as f:
-        return list(csv.DictReader(f)), wall
+    args = ["tune", str(config), "--jobs", str(jobs), "--out", str(out)]
+    return run_cli(args, out / "trials.csv")
 
 
 def best_row(rows: list[dict[str, str]]) -> dict[str, str]:

@@ -51,3 +51,12 @@ CsvOption = Annotated[
     bool,
     typer.Option("--csv", metavar="", help="Also write DIR/timeseries.csv (every signal as text)."),
 ]
+
+SchedulerOption = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="Run on a Dask distributed cluster (tcp://host:8786).",
+    ),
+]

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import BatchSizeOption, SetOption
+from .options import BatchSizeOption, SchedulerOption, SetOption
 
 _Resume = Annotated[
     bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
@@ -33,14 +33,7 @@ def sweep(
             help="Local worker processes (default: all cores; ignored with --scheduler).",
         ),
     ] = None,
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            metavar="ADDRESS",
-            help="Run on a Dask distributed cluster (tcp://host:8786).",
-        ),
-    ] = None,
+    scheduler: SchedulerOption = None,
     resume: _Resume = False,
     retry_failed: _RetryFailed = False,
     out_dir: Annotated[

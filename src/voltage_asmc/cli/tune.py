@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from .console import err, out, print_wide
-from .options import BatchSizeOption, ForceOption
+from .options import BatchSizeOption, ForceOption, SchedulerOption
 
 
 def tune(
@@ -46,14 +46,7 @@ def tune(
         Path | None,
         typer.Option("--out", metavar="DIR", help="Output folder (default: <output.dir>-tune)"),
     ] = None,
-    scheduler: Annotated[
-        str | None,
-        typer.Option(
-            "--scheduler",
-            metavar="ADDRESS",
-            help="Run the trials on a Dask cluster (tcp://host:8786).",
-        ),
-    ] = None,
+    scheduler: SchedulerOption = None,
     force: ForceOption = False,
     batch_size: BatchSizeOption = None,
 ) -> None:
