@@ -143,6 +143,22 @@ def alternative_loop(setup) -> tuple[float, np.ndarray]:
 # ----------------------------------------------------------------------------- memory
 
 
+#: Starts COMMAND from a small fresh interpreter and prints its peak RSS [KiB] and exit
+#: code. A process forked from this (large) benchmark process would report this process's
+#: peak as its own: Linux keeps the high-water mark of the memory it was forked with
+#: across exec. A grandchild forked from a small launcher does not (as /usr/bin/time).
+_LAUNCHER = """
+import os, sys
+pid = os.fork()
+if pid == 0:
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    os.execv(sys.argv[1], sys.argv[1:])
+_, status, usage = os.wait4(pid, 0)
+print(usage.ru_maxrss, os.waitstatus_to_exitcode(status))
+"""
+
+
 def measure_memory(config: Path, duration: float, log_every: int = 1) -> dict:
     """Peak RSS [MiB] of ``voltage-asmc simulate CONFIG --no-plots --no-html`` of this run,
     a fresh process (interpreter, imports and all: what the operating system sees, as
@@ -154,14 +170,15 @@ def measure_memory(config: Path, duration: float, log_every: int = 1) -> dict:
         cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", str(config)]
         cmd += ["--no-plots", "--no-html", "--out", str(out)]
         cmd += [arg for s in sets for arg in ("--set", s)]
-        proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        _, status, usage = os.wait4(proc.pid, 0)  # this child's own resource usage
-        proc.returncode = os.waitstatus_to_exitcode(status)
-        if proc.returncode != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed: {proc.stderr.read().decode()}")
+        done = subprocess.run(
+            [sys.executable, "-c", _LAUNCHER, *cmd], env=env, capture_output=True, text=True
+        )
+        rss_kib, code = (int(x) for x in done.stdout.split())
+        if code != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed: {done.stderr}")
         size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
     return {
-        "peak_rss_mib": usage.ru_maxrss / 1024,  # ru_maxrss is in KiB on Linux
+        "peak_rss_mib": rss_kib / 1024,  # ru_maxrss is in KiB on Linux
         "folder_mb": size / 1e6,
         "samples": int(duration / 1e-3 / log_every) + 1,
     }

@@ -162,8 +162,9 @@ def test_the_map_rings_the_lowest_cell_and_crosses_failed_ones():
     assert np.ma.getmaskarray(meshes(ax)[0].get_array()).reshape(2, 3)[1, 2]  # no colour
 
 
-@pytest.mark.parametrize(("span", "log"), [(10.0, False), (1e3, True)])
-def test_the_map_is_logarithmic_when_medians_span_decades(span, log):
+@pytest.mark.parametrize(("span", "log"), [(1.0, False), (10.0, True), (1e3, True)])
+def test_the_map_is_logarithmic_when_medians_span_more_than_a_decade(span, log):
+    """span 1: the medians span 6x (linear); span 10: 60x; span 1000: 6000x."""
     fig = summary_figure(grid(span=span), "rms_error_steady", JOINTS, UNITS)
     ax = [ax for ax in fig.axes if meshes(ax)][0]
     assert isinstance(meshes(ax)[0].norm, LogNorm) is log

@@ -174,9 +174,10 @@ def _group(ax, x: float, width: float, g: GroupStats, j: int, looks: dict) -> No
 def grid_map(stats: list[GroupStats], metric: str, joints: list[str], units):
     """The median of the metric over a grid of two keys (first key across, second
     up), one panel per joint (columns) and controller (rows). A column shares one colour
-    scale (logarithmic when its medians span more than two decades), with its colour
-    bar; a cell whose runs all failed is grey with a cross; the best cell of each panel
-    (the lowest median) is ringed."""
+    scale, with its colour bar: logarithmic when its medians span more than a decade (on
+    a linear scale most cells of a gain grid share one dark colour). A cell whose runs
+    all failed is grey with a cross; the best cell of each panel (the lowest median) is
+    ringed."""
     from matplotlib.colors import LogNorm, Normalize
     from matplotlib.figure import Figure
 
@@ -206,7 +207,7 @@ def grid_map(stats: list[GroupStats], metric: str, joints: list[str], units):
             column = cells[:, j]
             finite = column[np.isfinite(column)]
             lo, hi = (finite.min(), finite.max()) if finite.size else (0.0, 1.0)
-            log = finite.size > 0 and lo > 0 and hi / lo > 100
+            log = finite.size > 0 and lo > 0 and hi / lo > 10
             norm = LogNorm(lo, hi) if log else Normalize(lo, hi)
             for c in range(n_c):
                 ax = axes[c, j]
