@@ -31,11 +31,19 @@ UNCLEAN = {
     "mesh without filename": SCARA_URDF.replace(
         "<geometry>", "<geometry><mesh/></geometry><geometry>", 1
     ),
+    "element before a shape": SCARA_URDF.replace("<geometry>", "<geometry><shape/>", 1),
+    "word in a safety controller": SCARA_URDF.replace(
+        LIMIT1, LIMIT1 + '<safety_controller k_velocity="fast"/>', 1
+    ),
+    "word in a calibration": SCARA_URDF.replace(LIMIT1, LIMIT1 + '<calibration rising="x"/>', 1),
 }
 
 
 def _urdfs() -> dict[str, bytes]:
     out = {"scara": SCARA_URDF.encode()}
+    out["comments in a geometry"] = SCARA_URDF.replace(
+        "<geometry>", "<geometry><!-- a shape follows -->", 1
+    ).encode()
     for k, (text, _) in BROKEN.items():
         out[f"broken: {k}"] = text if isinstance(text, bytes) else text.encode()
     out.update({f"unclean: {k}": v.encode() for k, v in UNCLEAN.items()})

@@ -26,6 +26,11 @@ _GEOMETRY = {
     "sphere": (("radius", 1),),
     "mesh": None,
 }
+#: optional float attributes of a joint's other elements, which yourdfpy converts
+_OPTIONAL_FLOATS = {
+    "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
+    "calibration": ("rising", "falling"),
+}
 
 
 class _Unclean(Exception):
@@ -116,9 +121,11 @@ def _geometry(parent) -> Geometry:
     geometries = parent.findall("geometry")
     if len(geometries) != 1:
         raise _Unclean("a visual or collision without one <geometry>")
-    shapes = [el for el in geometries[0] if el.tag in _GEOMETRY]
-    if len(shapes) != 1:
-        raise _Unclean("a <geometry> without exactly one shape")
+    children = [el for el in geometries[0] if isinstance(el.tag, str)]  # not comments
+    shapes = [el for el in children if el.tag in _GEOMETRY]
+    # yourdfpy reads the first child element (another one there is an "unknown tag")
+    if len(shapes) != 1 or children[0] is not shapes[0]:
+        raise _Unclean("a <geometry> whose first child is not its one shape")
     shape = shapes[0]
     if _GEOMETRY[shape.tag] is None:
         _floats(shape, "scale", 3, required=False)
@@ -187,6 +194,10 @@ def _joint(el) -> Joint:
             _floats(limit, attr, 1)
         for attr in ("lower", "upper"):
             _floats(limit, attr, 1, required=kind in ("revolute", "prismatic"))
+    for tag, attrs in _OPTIONAL_FLOATS.items():
+        for child in el.findall(tag):
+            for attr in attrs:
+                _floats(child, attr, 1, required=False)
     for dynamics in el.findall("dynamics"):
         for attr in ("damping", "friction"):
             _floats(dynamics, attr, 1, required=False)
