@@ -50,6 +50,7 @@ def test_simulate_no_plots_no_html_writes_the_result_files_only(scara_config, tm
     assert header.startswith("t [s],q.joint1 [rad],q.joint2 [rad],q.joint3 [m],")
 
 
+@pytest.mark.slow  # the installed entry point, a fresh process
 def test_console_script_error_has_no_traceback(scara_config, tmp_path):
     """The installed entry point: exit code 2, one paragraph, no traceback."""
     exe = shutil.which("voltage-asmc") or str(

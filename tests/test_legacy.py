@@ -24,6 +24,7 @@ def test_an_unknown_name_is_an_attribute_error():
         va.simulat  # noqa: B018
 
 
+@pytest.mark.slow  # a fresh interpreter: the first import of each old name warns
 def test_old_module_names_are_the_new_modules_with_a_warning():
     # one fresh interpreter, so that each alias is imported (and warns) for the first time
     code = (

@@ -111,6 +111,7 @@ def test_a_clean_reading_agrees_with_yourdfpy(name, tmp_path):
     assert [j.mimic for j in tree.joints] == [j.mimic and j.mimic.joint for j in theirs.joints]
 
 
+@pytest.mark.slow  # a fresh interpreter
 def test_loading_the_scara_does_not_import_yourdfpy_or_trimesh():
     code = (
         "import sys, voltage_asmc as va; from voltage_asmc.sim import build; "
