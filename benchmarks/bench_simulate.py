@@ -153,7 +153,11 @@ pid = os.fork()
 if pid == 0:
     null = os.open(os.devnull, os.O_WRONLY)
     os.dup2(null, 1)
-    os.execv(sys.argv[1], sys.argv[1:])
+    try:
+        os.execv(sys.argv[1], sys.argv[1:])
+    except OSError as exc:
+        print(exc, file=sys.stderr)
+        os._exit(127)
 _, status, usage = os.wait4(pid, 0)
 print(usage.ru_maxrss, os.waitstatus_to_exitcode(status))
 """
@@ -173,9 +177,11 @@ def measure_memory(config: Path, duration: float, log_every: int = 1) -> dict:
         done = subprocess.run(
             [sys.executable, "-c", _LAUNCHER, *cmd], env=env, capture_output=True, text=True
         )
-        rss_kib, code = (int(x) for x in done.stdout.split())
-        if code != 0:
-            raise RuntimeError(f"{' '.join(cmd)} failed: {done.stderr}")
+        said = done.stdout.split()
+        if done.returncode != 0 or len(said) != 2 or said[1] != "0":
+            code = said[1] if len(said) == 2 else f"launcher exit {done.returncode}"
+            raise RuntimeError(f"{' '.join(cmd)} failed (exit {code}): {done.stderr}")
+        rss_kib = int(said[0])
         size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
     return {
         "peak_rss_mib": rss_kib / 1024,  # ru_maxrss is in KiB on Linux

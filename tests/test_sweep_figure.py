@@ -175,3 +175,21 @@ def test_one_key_and_many_keys_stay_strips():
     fig = summary_figure(one, "rms_error_steady", JOINTS, UNITS)
     assert not any(meshes(ax) for ax in fig.axes)
     assert points(fig.axes[0]) == 3
+
+
+def test_map_ticks_are_short_numbers_unless_that_merges_two():
+    def ticks(thetas):
+        stats = [
+            GroupStats(
+                "asmc", {"controller.lambda": lam, "controller.theta": th}, 1, 0, np.ones((1, 3))
+            )
+            for lam in ("5.0", "7.142857142857142")
+            for th in thetas
+        ]
+        ax = [ax for ax in summary_figure(stats, "iae", JOINTS, UNITS).axes if meshes(ax)][0]
+        return [t.get_text() for t in ax.get_xticklabels()], [
+            t.get_text() for t in ax.get_yticklabels()
+        ]
+
+    assert ticks(["100.0", "162.56135930564983"]) == (["5", "7.143"], ["100", "162.6"])
+    assert ticks(["1.00001", "1.00002"])[1] == ["1.00001", "1.00002"]  # 4 digits: both "1"

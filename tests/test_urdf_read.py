@@ -36,6 +36,15 @@ UNCLEAN = {
         LIMIT1, LIMIT1 + '<safety_controller k_velocity="fast"/>', 1
     ),
     "word in a calibration": SCARA_URDF.replace(LIMIT1, LIMIT1 + '<calibration rising="x"/>', 1),
+    "processing instruction in a geometry": SCARA_URDF.replace("<geometry>", "<geometry><?x?>", 1),
+    "an entity that adds a link": SCARA_URDF.replace(
+        '<robot name="scara">',
+        '<!DOCTYPE robot [<!ENTITY e \'<link name="c"/>\'>]>\n<robot name="scara">&e;',
+        1,
+    ),
+    "two mimic elements": SCARA_URDF.replace(
+        LIMIT1, LIMIT1 + '<mimic joint="joint1"/><mimic joint="joint2"/>', 1
+    ),
 }
 
 

@@ -1,5 +1,5 @@
 """A strict reading of a URDF's tree with lxml alone: links, joints, inertials, visual
-meshes and mimic joints, without importing yourdfpy (and trimesh, ~90 MB and ~1 s).
+meshes and mimic joints, without importing yourdfpy (and trimesh, ~75 MiB and ~0.6 s).
 
 :func:`read_clean` accepts only what is plainly well formed: every element the URDF
 format defines that yourdfpy parses (origins, inertials, geometry, joints, limits,
@@ -8,7 +8,8 @@ with the expected count. For such a file yourdfpy reports nothing this reading
 misses; anything else returns None, and :func:`~voltage_asmc.model.urdf_check.check_urdf`
 asks yourdfpy, whose message the user then sees. Elements the URDF format does not
 define (``<gazebo>``, ``<transmission>`` details, ...) are ignored, as yourdfpy and
-Pinocchio ignore them.
+Pinocchio ignore them. A file with an internal DTD (entities) or a processing
+instruction is left to yourdfpy, which reads those otherwise.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from lxml import etree
 
 #: joint types yourdfpy accepts
 JOINT_KINDS = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -201,8 +203,11 @@ def _joint(el) -> Joint:
     for dynamics in el.findall("dynamics"):
         for attr in ("damping", "friction"):
             _floats(dynamics, attr, 1, required=False)
+    mimics = el.findall("mimic")
+    if len(mimics) > 1:
+        raise _Unclean("a joint with two <mimic>")
     mimic = None
-    for m in el.findall("mimic"):
+    for m in mimics:
         mimic = _text(m, "joint")
         for attr in ("multiplier", "offset"):
             _floats(m, attr, 1, required=False)
@@ -212,6 +217,12 @@ def _joint(el) -> Joint:
 def read_clean(root) -> Tree | None:
     """The tree of a parsed URDF (an lxml ``<robot>`` element), or None if some element
     is not plainly well formed (then yourdfpy must read it)."""
+    # yourdfpy expands internal entities and keeps processing instructions: a file with
+    # either reads otherwise there, so it is not vouched for
+    if root.getroottree().docinfo.internalDTD is not None:
+        return None
+    if next(root.iter(etree.Entity, etree.ProcessingInstruction), None) is not None:
+        return None
     try:
         links = [_link(el) for el in root.findall("link")]
         joints = [_joint(el) for el in root.findall("joint")]

@@ -236,7 +236,7 @@ def grid_map(stats: list[GroupStats], metric: str, joints: list[str], units):
                     ax.set_title(joints[j])
             bar = fig.colorbar(mesh, ax=axes[:, j], location="bottom", shrink=0.9)
             bar.set_label(f"{joints[j]} [{unit_of[j]}]")
-        short_x, short_y = [_short(v) for v in xs], [_short(v) for v in ys]
+        short_x, short_y = _ticks(xs), _ticks(ys)
         turn = 90 if sum(map(len, short_x)) + len(xs) > 30 else 0  # ~2 in of 7 pt text
         for ax in axes.flat:
             ax.set_xticks(np.arange(len(xs)) + 0.5, short_x, rotation=turn)
@@ -245,6 +245,12 @@ def grid_map(stats: list[GroupStats], metric: str, joints: list[str], units):
         per_cell = "one run per cell" if runs == 1 else f"median of up to {runs} runs per cell"
         fig.suptitle(f"{metric}: {METRICS[metric][1]} ({per_cell}; ring: lowest)", fontsize=8)
     return fig
+
+
+def _ticks(values: list[str]) -> list[str]:
+    """The ticks of one axis: :func:`_short` unless that makes two of them equal."""
+    short = [_short(v) for v in values]
+    return short if len(set(short)) == len(short) else values
 
 
 def _short(value: str) -> str:
