@@ -179,8 +179,11 @@ def test_killed_sweep_resumes_with_every_run_once(tmp_path):
     )
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "voltage_asmc.cli", "sweep", str(sweep), "--out", str(out)]
+    # batches of 2: rows arrive two at a time, so that the kill finds runs unfinished
     proc = subprocess.Popen(
-        [*cmd, "--jobs", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+        [*cmd, "--jobs", "2", "--batch-size", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
     )
     csv_path = out / "sweep.csv"
     deadline = time.monotonic() + 60
