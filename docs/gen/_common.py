@@ -162,16 +162,22 @@ def page_main(render, page: Path, script: str, doc: str, argv: list[str] | None 
     return 0
 
 
-def run_cli(args: Sequence[str], csv_path: Path) -> tuple[list[dict[str, str]], float]:
-    """``voltage-asmc ARGS`` in a fresh interpreter from the checkout (start-up included
-    in the wall time [s]); (rows of the CSV it wrote at ``csv_path``, wall). A failed
-    command stops the generator with its stderr."""
-    cmd = [sys.executable, "-m", "voltage_asmc.cli", *args]
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+def run_timed(cmd: Sequence[str], env: dict[str, str] | None = None) -> tuple[str, float]:
+    """Run ``cmd`` from the checkout with its ``src`` on the path (``env``: extra
+    variables); (what it printed, its wall time [s], start-up included). A failed command
+    stops the generator with its stderr."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), **(env or {})}
     start = time.perf_counter()
     done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - start
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
+    return done.stdout, wall
+
+
+def run_cli(args: Sequence[str], csv_path: Path) -> tuple[list[dict[str, str]], float]:
+    """``voltage-asmc ARGS`` in a fresh interpreter (:func:`run_timed`); (rows of the CSV
+    it wrote at ``csv_path``, wall [s])."""
+    _, wall = run_timed([sys.executable, "-m", "voltage_asmc.cli", *args])
     with open(csv_path, newline="") as f:
         return list(csv.DictReader(f)), wall

@@ -9,14 +9,11 @@ runs, 2 repeats, a 20 s long run) and writes its figures as ``performance.md``.
 from __future__ import annotations
 
 import json
-import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
-from _common import ROOT, fmt, md_table, parser, provenance, write
+from _common import ROOT, fmt, md_table, parser, provenance, run_timed, write
 
 BENCH = ROOT / "benchmarks" / "bench_simulate.py"
 QUICK_NOTE = "1 s runs, 2 repeats, a 20 s long run"
@@ -26,12 +23,7 @@ def run_bench(quick: bool) -> tuple[dict, float]:
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.json"
         cmd = [sys.executable, str(BENCH), "--json", str(out), *(["--quick"] if quick else [])]
-        env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-        start = time.perf_counter()
-        done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
-        wall = time.perf_counter() - start
-        if done.returncode != 0:
-            raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
+        _, wall = run_timed(cmd)
         return json.loads(out.read_text()), wall
 
 

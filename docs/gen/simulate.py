@@ -8,14 +8,11 @@ prints and the files it writes with their sizes. ``--quick`` simulates 3 s.
 
 from __future__ import annotations
 
-import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
-from _common import ROOT, parser, provenance, write
+from _common import parser, provenance, run_timed, write
 
 
 def size(n: int) -> str:
@@ -32,13 +29,8 @@ def main(argv: list[str] | None = None) -> int:
         out = Path(tmp) / "scara"
         cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", "configs/scara.yaml"]
         cmd += ["--out", str(out), *extra]
-        env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "COLUMNS": "100"}
-        start = time.perf_counter()
-        done = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, check=False)
-        wall = time.perf_counter() - start
-        if done.returncode != 0:
-            raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
-        printed = done.stdout.replace(str(out), "/home/me/voltage-asmc/results/scara")
+        stdout, wall = run_timed(cmd, {"COLUMNS": "100"})
+        printed = stdout.replace(str(out), "/home/me/voltage-asmc/results/scara")
         files = sorted(p for p in out.rglob("*") if p.is_file())
         listing = "\n".join(
             f"{str(p.relative_to(out)):32s} {size(p.stat().st_size)}" for p in files
