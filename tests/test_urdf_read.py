@@ -55,13 +55,9 @@ def _urdfs() -> dict[str, bytes]:
     ).encode()
     for k, (text, _) in BROKEN.items():
         out[f"broken: {k}"] = text if isinstance(text, bytes) else text.encode()
-    out.update({f"unclean: {k}": v.encode() for k, v in UNCLEAN.items()})
     for name, path in example_robot_data_urdfs().items():
         out[f"erd: {name}"] = path.read_bytes()
     return out
-
-
-URDFS = _urdfs()
 
 
 def _parse(text: bytes):
@@ -70,6 +66,21 @@ def _parse(text: bytes):
     except etree.XMLSyntaxError:
         return None
     return root if root.tag == "robot" else None
+
+
+#: the files the reading vouches for (the others are left to yourdfpy: the edge tests)
+CLEAN = {
+    k: v for k, v in _urdfs().items() if (r := _parse(v)) is not None and read_clean(r) is not None
+}
+
+
+def test_the_reading_vouches_for_the_scara_and_most_shipped_robots():
+    """The agreement test below runs on these: the SCARA, its variants that are still
+    well formed (a wrong mass is for check_urdf to refuse) and nearly every
+    example-robot-data URDF."""
+    assert {"scara", "comments in a geometry", "broken: negative mass"} <= set(CLEAN)
+    erd = [k for k in CLEAN if k.startswith("erd: ")]
+    assert len(erd) >= 0.8 * len(example_robot_data_urdfs()) and "erd: ur5" in erd
 
 
 def _yourdfpy(tmp_path, text: bytes):
@@ -93,15 +104,12 @@ def test_what_is_not_plainly_well_formed_is_left_to_yourdfpy(name):
     assert read_clean(_parse(UNCLEAN[name].encode())) is None  # ... but not vouched for
 
 
-@pytest.mark.parametrize("name", sorted(URDFS))
+@pytest.mark.parametrize("name", sorted(CLEAN))
 def test_a_clean_reading_agrees_with_yourdfpy(name, tmp_path):
     """Whenever the reading vouches for a file, yourdfpy loads and validates it and finds
     the same links, inertials [kg, kg m^2], visual meshes, joints and mimic joints."""
-    root = _parse(URDFS[name])
-    tree = None if root is None else read_clean(root)
-    if tree is None:
-        pytest.skip("left to yourdfpy")
-    robot = _yourdfpy(tmp_path, URDFS[name])
+    tree = read_clean(_parse(CLEAN[name]))
+    robot = _yourdfpy(tmp_path, CLEAN[name])
     assert robot.validate(), robot.errors
     theirs = robot.robot
     assert tree.name == theirs.name
