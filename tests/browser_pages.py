@@ -71,15 +71,21 @@ def differing(a: np.ndarray, b: np.ndarray) -> int:
     return int(differing_mask(a, b).sum())
 
 
-def check_page(browser, url: str, timeout_ms: float = 30_000) -> dict:
-    """Load ``url``, wait for the scene and return what was measured; raise
-    AssertionError unless the robot is drawn, moves, the page has no errors and
-    makes no request besides itself."""
+def watched_page(browser) -> tuple:
+    """A new page and the lists its page errors and requested URLs are appended to."""
     page = browser.new_page()
     errors: list[str] = []
     requests: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.on("request", lambda r: requests.append(r.url))
+    return page, errors, requests
+
+
+def check_page(browser, url: str, timeout_ms: float = 30_000) -> dict:
+    """Load ``url``, wait for the scene and return what was measured; raise
+    AssertionError unless the robot is drawn, moves, the page has no errors and
+    makes no request besides itself."""
+    page, errors, requests = watched_page(browser)
     try:
         page.goto(url)
         try:
@@ -153,11 +159,7 @@ def pieces(mask: np.ndarray) -> list[int]:
 def open_scene(browser, url: str, timeout_ms: float = 60_000):
     """(page, page errors, requests) once the scene at ``url`` is ready; AssertionError
     if it never gets ready or reports an error."""
-    page = browser.new_page()
-    errors: list[str] = []
-    requests: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("request", lambda r: requests.append(r.url))
+    page, errors, requests = watched_page(browser)
     page.goto(url)
     try:
         page.wait_for_function(READY, timeout=timeout_ms)

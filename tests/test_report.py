@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 import voltage_asmc as va
+from browser_pages import watched_page
 from voltage_asmc.errors import ConfigError
 from voltage_asmc.results.animation import write_animation
 from voltage_asmc.results.figures import write_figures
@@ -172,11 +173,7 @@ def test_not_a_result_folder(tmp_path):
 
 def open_report(browser, path: Path) -> dict:
     """Load a report; return its page errors, requests and images (complete, width)."""
-    page = browser.new_page()
-    errors: list[str] = []
-    requests: list[str] = []
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("request", lambda r: requests.append(r.url))
+    page, errors, requests = watched_page(browser)
     try:
         page.goto(path.as_uri())
         page.wait_for_load_state("load")
