@@ -86,7 +86,15 @@ class BatchElectricRobot:
         self._tmp = np.empty((3, B, n))
         self._T4 = np.empty((4, 3, B, n))
         self._sum = np.empty((3, B, n))
-        self._W = np.empty((4, 1, 1, 1))
+        # The step's constants, as the serial stepper: stage times are nudged off the
+        # step boundaries, so the step is h - 2 nudge; W = (w, 2w, 2w, w), w = step / 6.
+        self._nudge = 1e-9 * h
+        step = h - 2.0 * self._nudge
+        w = step / 6.0
+        self._W = np.array([w, 2.0 * w, 2.0 * w, w]).reshape(4, 1, 1, 1)
+        #: stages 2-4: (the stage state's coefficient c in x + c k, the stage's time
+        #: offset where d is evaluated anew, or None: stage 3 shares stage 2's time)
+        self._later = ((0.5 * step, 0.5 * step), (0.5 * step, None), (step, step))
         self._fresh = False  # _acc_K holds q_ddot at the current X
         self.aba = BatchABA([p.model for p in plants])
         self._bind()
@@ -122,6 +130,7 @@ class BatchElectricRobot:
         zs = [self.X, self._S, self._S, self._S]
         self._stages = [self._stage_args(Z, K) for Z, K in zip(zs, self._K, strict=True)]
         self._at_x = self._stage_args(self.X, self._acc_K)
+        self._plan = (self._stages[0], tuple(zip(self._stages[1:], self._later, strict=True)))
 
     def _stage_args(self, Z: np.ndarray, K: np.ndarray) -> tuple:
         return (Z[V : ONE + 1][None], K[0::2], self.aba.solver(Z[Q], Z[V], K[TAU], K[V]))
@@ -148,18 +157,11 @@ class BatchElectricRobot:
     def advance(self, t0: float, steps: int, disturbances) -> None:
         """``steps`` RK4 steps of h from t0 [s] with the held input; ``disturbances``
         keeps D = d(t) at every stage time (``update(t, D) -> changed``)."""
-        X, S, K = self.X, self._S, self._K
-        h0 = self.h
-        nudge = 1e-9 * h0  # as the serial stepper: stage times off step boundaries
-        h = h0 - 2.0 * nudge
-        half = 0.5 * h
-        w = h / 6.0
-        W = self._W
-        W[:, 0, 0, 0] = (w, 2.0 * w, 2.0 * w, w)
-        x3, s3, k3, T4, total = X[:3], S[:3], K[:, :3], self._T4, self._sum
-        tmp = self._tmp[:3]
+        h0, nudge = self.h, self._nudge
+        x3, s3, k3 = self.X[:3], self._S[:3], self._K[:, :3]
+        tmp, T4, total, K1 = self._tmp, self._T4, self._sum, self._K[0]
         D, update, refresh = self.D, disturbances.update, self.refresh_input
-        first, *later = self._stages
+        first, later = self._plan
         mul, add = np.multiply, np.add
         for j in range(steps):
             t = t0 + j * h0 + nudge
@@ -167,18 +169,18 @@ class BatchElectricRobot:
                 refresh()
             if self._fresh:  # q_ddot at X is known (acceleration): the linear blocks only
                 self._stage(*first, aba=False)
-                np.copyto(K[0, V], self._acc_K[V])
+                np.copyto(K1[V], self._acc_K[V])
                 self._fresh = False
             else:
                 self._stage(*first)
-            for i, stage in enumerate(later):  # stage states x + c k, c = h/2, h/2, h
-                if i != 1 and update(t + (half if i == 0 else h), D):
+            for i, (stage, (c, dt)) in enumerate(later):  # stage states x + c k
+                if dt is not None and update(t + dt, D):
                     refresh()
-                mul(k3[i], half if i < 2 else h, out=tmp)
+                mul(k3[i], c, out=tmp)
                 add(x3, tmp, out=s3)
                 self._stage(*stage)
             # x + (((w k1 + 2w k2) + 2w k3) + w k4), w = h / 6
-            mul(k3, W, out=T4)
+            mul(k3, self._W, out=T4)
             np.add.reduce(T4, axis=0, out=total)
             add(x3, total, out=x3)
 
