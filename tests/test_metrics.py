@@ -253,8 +253,36 @@ def test_a_joint_that_does_not_recover_is_n_a():
     e[t >= 7.0, 0] = 1.0
     out = metrics(e, d=pulse(b=9.5))
     assert np.isnan(out["disturbance_recovery_time"][0])
-    assert out["disturbance_recovery_time"][1:] == [0.0, 0.0]  # within the band at once
-    assert "not back within" in out["not_available"]["disturbance_recovery_time"]
+    why = out["not_available"]["disturbance_recovery_time"]
+    assert "not back within 2x the steady max |e| before the next disturbance" in why
+    assert "(joints 1)" in why
+    # joints 2 and 3 stay at 0.05 (within the band 0.1) throughout: nothing to time
+    assert np.isnan(out["disturbance_recovery_time"][1:]).all()
+    assert "never leaves 2x the steady max |e| under the disturbance" in why
+    assert "(joints 2, 3)" in why
+
+
+def test_a_disturbance_that_stays_within_the_band_has_no_recovery_time():
+    """A steady error larger than the disturbance's effect (the SMC's chattering on the
+    SCARA): e = +-c throughout, d on [7, 8) s. |e| never leaves the band 2c, so there is
+    nothing to time: n/a, not the 0 s that would rank as the fastest recovery."""
+    c = np.array([1e-3, 2e-3, 3e-3])
+    sign = np.where(np.arange(N) % 2 == 0, 1.0, -1.0)[:, None]
+    out = metrics(sign * c, d=pulse())
+    assert np.isnan(out["disturbance_recovery_time"]).all()
+    assert "no recovery to time (joints 1, 2, 3)" in out["not_available"]["disturbance_recovery_time"]
+    np.testing.assert_array_equal(out["disturbance_peak_error"], c)
+
+
+def test_a_joint_back_within_the_band_by_the_disturbance_s_end_recovers_in_0_s():
+    """|e| = 10c during [7, 7.5) s (out of the band 2c), c again from 7.5 s: the error
+    left the band and was back before b = 8 s, a recovery time of exactly 0 s."""
+    c = np.array([1e-4, 2e-4, 5e-5])
+    e = np.repeat(c[None, :], N, axis=0)
+    e[(t >= 7.0) & (t < 7.5)] = 10 * c
+    out = metrics(e, d=pulse())
+    np.testing.assert_array_equal(out["disturbance_recovery_time"], [0.0, 0.0, 0.0])
+    assert "disturbance_recovery_time" not in out["not_available"]
 
 
 def test_n_a_values_are_null_in_json_and_nan_when_read():

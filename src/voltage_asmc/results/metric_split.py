@@ -13,7 +13,10 @@ This module splits the two, on the logged arrays, block by block
   outside every [a, b + (b - a)];
 * **recovery instant** of joint j after an episode: the first sample after b from
   which |e_j| stays within the band until the next episode (or the run's end);
-  recovery time = that instant - b [s];
+  recovery time = that instant - b [s]. A joint whose |e_j| never leaves the band
+  from a to the next episode (or the run's end) has no recovery to time: the
+  disturbance does not show above its own steady error, and a time of 0 s would
+  read as the fastest recovery (n/a, with the reason);
 * **steady samples**: t >= steady_after outside every response window; fewer than
   :data:`MIN_STEADY_SAMPLES` of them give "n/a" with the reason.
 
@@ -96,27 +99,33 @@ def _masked_max(t, q, q_d, mask: np.ndarray, n: int) -> np.ndarray:
     return np.where(np.isfinite(out), out, np.nan)
 
 
-def _recovery(t, q, q_d, eps: list[Episode], band: np.ndarray, n: int) -> np.ndarray:
-    """(episodes, n): recovery instant [s] of each joint after each closed episode
-    (NaN: not back within the band before the next episode or the run's end)."""
+def _recovery(
+    t, q, q_d, eps: list[Episode], band: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """(episodes, n) each: the recovery instant [s] of each joint after each closed
+    episode (NaN: not back within the band before the next episode or the run's end),
+    and whether |e| left the band at all from the episode's onset to then."""
     out = np.full((len(eps), n), np.nan)
+    displaced = np.zeros((len(eps), n), bool)
     for k, ep in enumerate(eps):
         if ep.open:
             continue
         until = eps[k + 1].a if k + 1 < len(eps) else np.inf
+        onset = np.searchsorted(t, ep.a)
         lo, hi = np.searchsorted(t, ep.b), np.searchsorted(t, until)  # samples [lo, hi)
         last_out = np.full(n, lo - 1)  # index of the last sample outside the band
         for start, stop, abs_e in _abs_e(q, q_d):
-            a, b = max(start, lo), min(stop, hi)
+            a, b = max(start, onset), min(stop, hi)
             if a >= b:
                 continue
             outside = abs_e[a - start : b - start] > band
+            displaced[k] |= outside.any(axis=0)
             rows = np.where(outside, np.arange(a, b)[:, None], -1).max(axis=0)
             np.maximum(last_out, rows, out=last_out)
-        first_in = last_out + 1
+        first_in = np.maximum(last_out + 1, lo)
         ok = first_in < hi  # back within the band at a sample before the next episode
         out[k, ok] = t[first_in[ok]]
-    return out
+    return out, displaced
 
 
 def split_metrics(
@@ -132,7 +141,7 @@ def split_metrics(
     steady = t >= steady_after
     quiet0 = steady & ~in_spans(t, [(e.a, e.after) for e in eps])
     band = BAND_FACTOR * _masked_max(t, q, q_d, quiet0, n)
-    recovered = _recovery(t, q, q_d, eps, band, n)
+    recovered, displaced = _recovery(t, q, q_d, eps, band, n)
     in_window = in_spans(
         t, [(ep.a, _window_end(t, eps, k, recovered[k])) for k, ep in enumerate(eps)]
     )
@@ -146,7 +155,7 @@ def split_metrics(
         reasons["steady_rms_error"] = reasons["steady_max_error"] = why
     if eps:
         response = _masked_max(t, q, q_d, in_window, n)
-        recovery = _recovery_time(eps, recovered, reasons, band)
+        recovery = _recovery_time(eps, recovered, displaced, reasons, band)
     else:
         response, recovery = nan.copy(), nan.copy()
         reasons["disturbance_peak_error"] = reasons["disturbance_recovery_time"] = (
@@ -187,9 +196,14 @@ def _steady_reason(t: np.ndarray, steady_after: float, steady: int, quiet: int) 
 
 
 def _recovery_time(
-    eps: list[Episode], recovered: np.ndarray, reasons: dict[str, str], band: np.ndarray
+    eps: list[Episode],
+    recovered: np.ndarray,
+    displaced: np.ndarray,
+    reasons: dict[str, str],
+    band: np.ndarray,
 ) -> np.ndarray:
-    """Per joint the longest recovery (instant - b) over the closed episodes."""
+    """Per joint the longest recovery (instant - b) over the closed episodes that moved
+    its error out of the band (NaN if none did, or if one was not recovered)."""
     closed = [k for k, ep in enumerate(eps) if not ep.open]
     n = recovered.shape[1]
     if not closed:
@@ -201,10 +215,27 @@ def _recovery_time(
         )
         return np.full(n, np.nan)
     times = np.array([recovered[k] - eps[k].b for k in closed])
-    out = np.max(times, axis=0)  # NaN if any episode was not recovered
-    if np.isnan(out).any():
-        reasons["disturbance_recovery_time"] = (
+    moved = displaced[closed]
+    lost = (moved & np.isnan(times)).any(axis=0)  # displaced and not back
+    never = ~moved.any(axis=0)
+    out = np.where(moved, times, -np.inf).max(axis=0)
+    out[lost | never] = np.nan
+    why = []
+    if lost.any():
+        why.append(
             f"not back within {BAND_FACTOR:g}x the steady max |e| before the next "
-            "disturbance or the end of the run (n/a joints)"
+            f"disturbance or the end of the run (joints {_joints(lost)})"
         )
+    if never.any():
+        why.append(
+            f"the error never leaves {BAND_FACTOR:g}x the steady max |e| under the "
+            f"disturbance, so there is no recovery to time (joints {_joints(never)})"
+        )
+    if why:
+        reasons["disturbance_recovery_time"] = "; ".join(why)
     return out
+
+
+def _joints(mask: np.ndarray) -> str:
+    """'1, 3' for a mask of joints (counted from 1, as the tables name them)."""
+    return ", ".join(str(j + 1) for j in np.flatnonzero(mask))
