@@ -40,6 +40,7 @@ from .messages import (
     unknown_key_message,
     unknown_type_message,
 )
+from .plant import PayloadConfig, PlantConfig
 from .schema import (
     Config,
     ControllerConfig,
@@ -49,13 +50,11 @@ from .schema import (
     MetricsConfig,
     MotorsConfig,
     OutputConfig,
-    PayloadConfig,
-    PlantConfig,
     RobotConfig,
-    SensorsConfig,
     SimulationConfig,
     TrajectoryConfig,
 )
+from .sensors import SensorsConfig
 from .tune import TuneConfig, TuneRange, TuneReference, TuneWeights
 
 __all__ = [

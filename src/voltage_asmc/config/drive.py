@@ -1,7 +1,7 @@
 """The ``plant:`` keys of the drive effects a rigid, friction-free, cold model leaves out:
 elastic joints, stiction and a motor that heats up (each off by default).
 
-:class:`PlantEffects` is a base of :class:`~voltage_asmc.config.schema.PlantConfig`, so
+:class:`PlantEffects` is a base of :class:`~voltage_asmc.config.plant.PlantConfig`, so
 its keys are ``plant.<key>``; the plant they build is :mod:`voltage_asmc.model.drive`.
 """
 

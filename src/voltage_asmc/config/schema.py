@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar
 
 from pydantic import (
     BaseModel,
@@ -35,7 +35,6 @@ from pydantic import (
 
 from ..errors import echo
 from .budget import check_run_length
-from .drive import PlantEffects
 from .fields import (
     DEFAULT_CONTROLLER,
     CheckedAssignment,
@@ -49,6 +48,8 @@ from .fields import (
     Real,
     Section,
 )
+from .plant import PlantConfig
+from .sensors import SensorsConfig
 from .shipped import output_path
 from .tune import TuneConfig
 
@@ -238,126 +239,6 @@ class MetricsConfig(Section):
 
 class OutputConfig(Section):
     dir: str = "results"  # relative to the config file
-
-
-class PayloadConfig(Section):
-    """``plant.payload:``: a rigid payload fixed to ``link`` at ``time`` (plant only).
-
-    ``com`` is its centre of mass in the link's URDF frame [m]; ``inertia`` its
-    rotational inertia about that COM in the same frame [kg m^2], either the
-    principal values [ixx, iyy, izz] or the URDF six [ixx, ixy, ixz, iyy, iyz, izz]
-    (default: a point mass).
-    """
-
-    link: str
-    mass: Positive  # [kg]
-    time: NonNegative = 0.0  # [s], applied at the first control sample t_k >= time
-    com: list[Real] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-    inertia: list[Real] = Field(default_factory=lambda: [0.0, 0.0, 0.0])
-
-    @field_validator("com")
-    @classmethod
-    def _three(cls, value: list[float]) -> list[float]:
-        if len(value) != 3:
-            raise ValueError(f"com must be [x, y, z] in metres, got {len(value)} values")
-        return value
-
-    @field_validator("inertia")
-    @classmethod
-    def _inertia_shape(cls, value: list[float]) -> list[float]:
-        if len(value) not in (3, 6):
-            raise ValueError(
-                "inertia must be [ixx, iyy, izz] or [ixx, ixy, ixz, iyy, iyz, izz] [kg m^2], "
-                f"got {len(value)} values"
-            )
-        return value
-
-
-class PlantConfig(PlantEffects):
-    """``plant:``: how the simulated plant differs from the robot description.
-
-    Applied to the plant's copy of the Pinocchio model and motors only
-    (:mod:`voltage_asmc.model.perturbation`); the controllers do not change (a
-    model-based one keeps its nominal model, :mod:`voltage_asmc.model.nominal`).
-    Per-link values are one per actuated joint, for the body that joint moves (in the
-    reduced model, with the locked bodies merged into it).
-    The defaults leave the plant exactly as described by the URDF. New plant
-    variations (payload, friction, ...) are new fields here.
-    """
-
-    # scales the link's whole inertia (mass and rotational inertia about its
-    # COM, COM kept), as a denser material would [-]
-    mass_scale: PerJointPositive = 1.0
-    # scales only the rotational inertia about the COM (mass distribution) [-]
-    inertia_scale: PerJointPositive = 1.0
-    # time-varying plant and joint friction (link side, into ABA's tau)
-    payload: PayloadConfig | None = None
-    friction_viscous: PerJointNonNegative = 0.0  # b_v [N m s/rad | N s/m]
-    friction_coulomb: PerJointNonNegative = 0.0  # tau_c [N m | N]
-    # velocity [rad/s | m/s] of tanh(q_dot / w) replacing sign(q_dot); 0: the exact sign
-    coulomb_smoothing: NonNegative = 0.0
-    # the plant's motor constants R, L, Km as multiples of the nominal ``motors:`` ones,
-    # which the controllers keep (model/perturbation.py: plant_motors) [-]
-    resistance_scale: PerJointPositive = Field(
-        1.0, description="the plant's R as a multiple of motors.R (the controllers keep it) [-]"
-    )
-    inductance_scale: PerJointPositive = Field(
-        1.0, description="the plant's L as a multiple of motors.L (the controllers keep it) [-]"
-    )
-    torque_constant_scale: PerJointPositive = Field(
-        1.0,
-        description="the plant's Km (torque and back-EMF) as a multiple of motors.Km [-]",
-    )
-
-
-class SensorsConfig(Section):
-    """``sensors:``: what the controller measures (:mod:`voltage_asmc.signals.sensors`).
-
-    The defaults are the paper's assumption: q and q_dot measured exactly.
-    """
-
-    # encoder resolution: counts per revolution of revolute joints and metres per count
-    # of prismatic joints (0: not quantised); a scalar applies to the joints of its kind
-    counts_per_rev: PerJointNonNegative = 0.0
-    metres_per_count: PerJointNonNegative = 0.0
-    noise_std: PerJointNonNegative = 0.0  # Gaussian noise on q [rad | m]
-    # the motor current Ia of a controller that measures it: Gaussian noise (its own
-    # generator, seeded from seed) and the current sensor's resolution (0: exact)
-    current_noise_std: PerJointNonNegative = Field(
-        0.0, description="standard deviation of Gaussian noise on the measured Ia [A]"
-    )
-    current_resolution: PerJointNonNegative = Field(
-        0.0, description="resolution of the current sensor, Ia rounded to it; 0: exact [A]"
-    )
-    seed: Integer = Field(0, ge=0)  # of the noise generator (reproducible runs)
-    # the velocity the controller sees: true / measured (exact), filtered (first-order
-    # low-pass of the backward difference of the measured q), levant (robust exact
-    # differentiator, first order)
-    velocity: Literal[True, "measured", "filtered", "levant"] = True
-    # the angle the encoder reads with elastic joints: the link's q or the motor's theta
-    position: Literal["link", "motor"] = "link"
-    filter_time_constant: PerJointPositive = 0.005  # [s], velocity: filtered
-    # Lipschitz constant of q_dot, L >= |q_ddot| [rad/s^2 | m/s^2], velocity: levant
-    levant_L: PerJointPositive | None = None
-    levant_lambda1: Positive = 1.5
-    levant_lambda0: Positive = 1.1
-    levant_substeps: Integer = Field(1, ge=1, le=1000)  # Euler steps per control period
-
-    @field_validator("velocity", mode="before")
-    @classmethod
-    def _velocity_word(cls, value: Any) -> Any:
-        if value is False or value is None:
-            raise ValueError("the controller needs a velocity: true (measured), filtered or levant")
-        return value
-
-    @model_validator(mode="after")
-    def _levant_needs_L(self) -> SensorsConfig:
-        if self.velocity == "levant" and self.levant_L is None:
-            raise ValueError(
-                "velocity: levant needs levant_L, the Lipschitz constant of q_dot "
-                "(a bound on |q_ddot|) [rad/s^2 or m/s^2], scalar or one per joint"
-            )
-        return self
 
 
 class Config(Section):

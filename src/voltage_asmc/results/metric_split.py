@@ -217,7 +217,7 @@ def _recovery_time(
     times = np.array([recovered[k] - eps[k].b for k in closed])
     moved = displaced[closed]
     lost = (moved & np.isnan(times)).any(axis=0)  # displaced and not back
-    never = ~moved.any(axis=0)
+    never: np.ndarray = ~moved.any(axis=0)
     out = np.where(moved, times, -np.inf).max(axis=0)
     out[lost | never] = np.nan
     why = []
