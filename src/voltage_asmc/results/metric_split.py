@@ -216,8 +216,8 @@ def _recovery_time(
         return np.full(n, np.nan)
     times = np.array([recovered[k] - eps[k].b for k in closed])
     moved = displaced[closed]
-    lost = (moved & np.isnan(times)).any(axis=0)  # displaced and not back
-    never: np.ndarray = ~moved.any(axis=0)
+    lost = np.any(moved & np.isnan(times), axis=0)  # displaced and not back
+    never = np.logical_not(moved.any(axis=0))
     out = np.where(moved, times, -np.inf).max(axis=0)
     out[lost | never] = np.nan
     why = []
