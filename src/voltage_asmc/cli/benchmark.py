@@ -10,7 +10,7 @@ import typer
 
 from .checks import StrictOption, check_study
 from .console import err, out
-from .options import BatchSizeOption, SchedulerOption, SetOption
+from .options import BatchSizeOption, SchedulerOption, SetOption, WorkersOption
 
 
 def _terminate(signum, frame) -> None:  # a job scheduler's kill stops it like Ctrl-C
@@ -22,15 +22,7 @@ def benchmark(
         Path,
         typer.Argument(metavar="SPEC", help="Benchmark YAML, e.g. configs/benchmark.yaml"),
     ],
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "--jobs",
-            min=1,
-            metavar="N",
-            help="Local worker processes (default: all cores; ignored with --scheduler).",
-        ),
-    ] = None,
+    jobs: WorkersOption = None,
     scheduler: SchedulerOption = None,
     resume: Annotated[
         bool,

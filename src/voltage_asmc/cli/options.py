@@ -52,6 +52,16 @@ CsvOption = Annotated[
     typer.Option("--csv", metavar="", help="Also write DIR/timeseries.csv (every signal as text)."),
 ]
 
+WorkersOption = Annotated[
+    int | None,
+    typer.Option(
+        "--jobs",
+        min=1,
+        metavar="N",
+        help="Local worker processes (default: all cores; ignored with --scheduler).",
+    ),
+]
+
 SchedulerOption = Annotated[
     str | None,
     typer.Option(

@@ -9,7 +9,7 @@ import typer
 
 from .checks import StrictOption, check_study
 from .console import err, out, print_wide
-from .options import BatchSizeOption, SchedulerOption, SetOption
+from .options import BatchSizeOption, SchedulerOption, SetOption, WorkersOption
 
 _Resume = Annotated[
     bool, typer.Option("--resume", metavar="", help="Skip the runs already in DIR/sweep.csv.")
@@ -25,15 +25,7 @@ def sweep(
         Path,
         typer.Argument(metavar="SWEEP", help="Sweep YAML, e.g. configs/sweep-disturbance.yaml"),
     ],
-    jobs: Annotated[
-        int | None,
-        typer.Option(
-            "--jobs",
-            min=1,
-            metavar="N",
-            help="Local worker processes (default: all cores; ignored with --scheduler).",
-        ),
-    ] = None,
+    jobs: WorkersOption = None,
     scheduler: SchedulerOption = None,
     resume: _Resume = False,
     retry_failed: _RetryFailed = False,

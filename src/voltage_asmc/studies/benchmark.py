@@ -27,14 +27,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from ..errors import ConfigError, SimulationError, VoltageAsmcError
 from ..results.atomic import atomic_write_text
 from ..results.metrics import METRICS
-from ..results.outputs import OutputError, check_output, read_manifest, write_manifest
+from ..results.outputs import OutputError, check_output, read_manifest
 from .benchmark_spec import Benchmark, BenchmarkRun, load_benchmark
 from .benchmark_table import COLUMNS, csv_cell, empty_figures, figures
+from .claim import claim_folder
 from .engine import RunRecord, Task, cluster, metric_column, run_tasks
 from .trace import TraceSpec
 
@@ -120,7 +119,7 @@ def run_benchmark(
     _check_out(out)
     with cluster(scheduler) as client:
         out.mkdir(parents=True, exist_ok=True)
-        _claim(out, bm, resume)
+        claim_folder(out, "benchmark", bm.identity(), resume, "the same benchmark file and configs")
         done = _read_journal(out / JOURNAL, bm)
         spec = TraceSpec(settle=bm.settle)
         tasks = [
@@ -191,30 +190,6 @@ def _check_out(out: Path) -> None:
             raise OutputError(
                 f"{out} holds a previous {kind} result, not a benchmark; choose another --out"
             )
-
-
-def _claim(out: Path, bm: Benchmark, resume: bool) -> None:
-    """Write DIR/benchmark.yaml, or check that DIR holds this very benchmark."""
-    marker = out / "benchmark.yaml"
-    ident = bm.identity()
-    if marker.is_file():
-        old = yaml.safe_load(marker.read_text())
-        if not resume:
-            raise ConfigError(
-                f"{out} already holds a benchmark; pass --resume to finish it, or choose "
-                f"another --out",
-                "--out",
-            )
-        if old != ident:
-            changed = sorted(k for k in ident if (old or {}).get(k) != ident[k])
-            raise ConfigError(
-                f"{out} holds a different benchmark (changed: {', '.join(changed)}); "
-                f"--resume needs the same benchmark file and configs, or choose another --out",
-                "--out",
-            )
-        return
-    atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
-    write_manifest(out, "benchmark")
 
 
 def _read_journal(path: Path, bm: Benchmark) -> dict[int, dict]:

@@ -44,21 +44,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from ..controllers.gains import controller_type
 from ..errors import ConfigError, VoltageAsmcError, option
 from ..model.robot import Robot
-from ..results.atomic import atomic_write_text
 from ..results.metrics import DEPRECATED, METRICS, REPORTED
 from ..results.outputs import (
     OutputError,
     check_output,
     read_manifest,
     remove_leftovers,
-    write_manifest,
 )
 from ..sim import config_from_dict
+from .claim import claim_folder
 from .engine import Task, cached_robot, cluster, run_data, run_tasks
 from .sweep_spec import Distribution, Run, Sweep, draw_samples, load_sweep
 
@@ -204,7 +201,7 @@ def _run(
     columns = header(sw.keys, joints)
     out.mkdir(parents=True, exist_ok=True)
     resume, retry_failed, keep_timeseries = how  # --resume, --retry-failed, --keep-timeseries
-    _claim(out, sw, resume)
+    claim_folder(out, "sweep", sw.identity(), resume, "the same sweep file and base config")
     if resume:  # what a killed run left: half-written run folders, temporary files
         remove_leftovers(out)
         remove_leftovers(out / "runs")
@@ -233,7 +230,7 @@ def _run(
 
 
 def _check_out(out: Path) -> None:
-    """DIR may be new, empty or a previous sweep (``--resume`` decides, :func:`_claim`);
+    """DIR may be new, empty or a previous sweep (``--resume`` decides, :func:`claim_folder`);
     never a file, a folder of other files or another kind of result."""
     check_output(out, "sweep", force=True)
     if out.is_dir() and any(out.iterdir()):
@@ -244,28 +241,3 @@ def _check_out(out: Path) -> None:
                 f"{out} holds a previous {kind} result, not a sweep; choose another "
                 f"{option('--out', 'out_dir')}"
             )
-
-
-def _claim(out: Path, sw: Sweep, resume: bool) -> None:
-    """Write DIR/sweep.yaml, or check that DIR holds this very sweep."""
-    marker = out / "sweep.yaml"
-    ident = sw.identity()
-    if marker.is_file():
-        old = yaml.safe_load(marker.read_text())
-        if not resume:
-            raise ConfigError(
-                f"{out} already holds a sweep; pass {option('--resume', 'resume=True')} to finish "
-                f"it, or choose another {option('--out', 'out_dir')}",
-                option("--out", "out_dir"),
-            )
-        if old != ident:
-            changed = sorted(k for k in ident if (old or {}).get(k) != ident[k])
-            raise ConfigError(
-                f"{out} holds a different sweep (changed: {', '.join(changed)}); "
-                f"{option('--resume', 'resume=True')} needs the same sweep file and base config, "
-                f"or choose another {option('--out', 'out_dir')}",
-                option("--out", "out_dir"),
-            )
-        return
-    atomic_write_text(marker, yaml.safe_dump(ident, sort_keys=False))
-    write_manifest(out, "sweep")
