@@ -8,7 +8,7 @@ from matplotlib.figure import Figure
 
 from ..result import Result
 from .errors import unit_groups
-from .style import ROW, lines_legend, look, new_figure, plot, style, xlabel_bottom
+from .style import joints_figure, lines_legend, look, new_figure, plot, style, xlabel_bottom
 
 
 def deflection_figure(result: Result) -> Figure:
@@ -28,15 +28,7 @@ def deflection_figure(result: Result) -> Figure:
 
 def temperature_figure(result: Result) -> Figure:
     """The winding temperature T [degC] of every motor (``plant.thermal``)."""
-    with style():
-        fig, axes = new_figure(1, row=ROW * 1.3)
-        ax = axes[0, 0]
-        for i, name in enumerate(result.joint_names):
-            plot(ax, result.t, result["T"][:, i], label=name, **look(i, result.n))
-        ax.set_ylabel(r"$T$ [°C]")
-        lines_legend(fig, axes, "Winding temperature $T$ of the motors")
-        xlabel_bottom(fig, axes)
-        return fig
+    return joints_figure(result, result["T"], r"$T$ [°C]", "Winding temperature $T$ of the motors")
 
 
 def drive_figures(result: Result) -> dict[str, Figure]:

@@ -12,7 +12,7 @@ from ..task_space import result_task_space
 from .errors import error_figure, error_view_figures, unit_groups
 from .finish import finish
 from .labels import controller_title, symbol, units_text
-from .style import ROW, lines_legend, look, new_figure, plot, style, xlabel_bottom
+from .style import joints_figure, lines_legend, look, new_figure, plot, style, xlabel_bottom
 from .task import task_figure
 from .voltages import voltage_figure
 
@@ -42,15 +42,8 @@ def reference_figure(result: Result) -> Figure:
 
 def disturbance_figure(result: Result) -> Figure:
     """d(t) [V] entering the voltage equation (3) (paper Fig. 3)."""
-    with style():
-        fig, axes = new_figure(1, row=ROW * 1.3)
-        ax = axes[0, 0]
-        for i, name in enumerate(result.joint_names):
-            plot(ax, result.t, result["d"][:, i], label=name, **look(i, result.n))
-        ax.set_ylabel(f"$d$ [{units_text(result.units['d'])}]")
-        lines_legend(fig, axes, "External disturbance $d$, eq. (3)")
-        xlabel_bottom(fig, axes)
-        return fig
+    ylabel = f"$d$ [{units_text(result.units['d'])}]"
+    return joints_figure(result, result["d"], ylabel, "External disturbance $d$, eq. (3)")
 
 
 def coefficient_look(k: int, count: int) -> dict:

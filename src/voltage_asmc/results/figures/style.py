@@ -216,6 +216,20 @@ def lines_legend(fig: Figure, axes: Iterable, title: str, ncols: int | None = No
     figure_legend(fig, list(seen.values()), list(seen), title, ncols)
 
 
+def joints_figure(result, values: np.ndarray, ylabel: str, title: str) -> Figure:
+    """One axis of ``values`` (samples x joints, e.g. d [V] or T [degC]) against t [s],
+    a line per joint coloured as every per-joint figure, the joints' names in the legend."""
+    with style():
+        fig, axes = new_figure(1, row=ROW * 1.3)
+        ax = axes[0, 0]
+        for i, name in enumerate(result.joint_names):
+            plot(ax, result.t, values[:, i], label=name, **look(i, result.n))
+        ax.set_ylabel(ylabel)
+        lines_legend(fig, axes, title)
+        xlabel_bottom(fig, axes)
+        return fig
+
+
 def caption(fig: Figure, text: str) -> None:
     """A caption under the axes (part of the layout, so never clipped)."""
     fig.supxlabel(text, fontsize=8, wrap=True, ha="center")
