@@ -270,7 +270,8 @@ def test_a_disturbance_that_stays_within_the_band_has_no_recovery_time():
     sign = np.where(np.arange(N) % 2 == 0, 1.0, -1.0)[:, None]
     out = metrics(sign * c, d=pulse())
     assert np.isnan(out["disturbance_recovery_time"]).all()
-    assert "no recovery to time (joints 1, 2, 3)" in out["not_available"]["disturbance_recovery_time"]
+    why = out["not_available"]["disturbance_recovery_time"]
+    assert "no recovery to time (joints 1, 2, 3)" in why
     np.testing.assert_array_equal(out["disturbance_peak_error"], c)
 
 

@@ -87,8 +87,9 @@ def test_factor_text(low, high, text):
 
 
 def test_a_winner_at_zero_gives_the_others_values_not_an_infinite_factor():
-    """A recovery time of 0 s (back within its band by the disturbance's end) has no factor against a
-    positive one: the sentence and the table give the other controller's own values."""
+    """A recovery time of 0 s (back within its band by the disturbance's end) has no
+    factor against a positive one: the sentence and the table give the other
+    controller's own values."""
     data = rows({"disturbance_recovery_time": {"smc": [0.0, 0.0], "asmc": [0.221, 0.239]}})
     o = outcome(data, "disturbance_recovery_time")
     assert (o.kind, o.winner) == ("win", "smc")
