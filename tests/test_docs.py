@@ -25,6 +25,21 @@ def generator(name: str):
     return module
 
 
+def assert_committed_shape(name: str, out: Path) -> None:
+    """The data a ``--quick`` run of docs/gen/<name>.py wrote into ``out/data`` is shaped
+    like the committed full run's (docs/gen/_common.py ``shape_differences``): the same
+    keys, files and columns, whatever the numbers."""
+    import json
+
+    from _common import shape_differences
+
+    quick = json.loads((out / "data" / f"{name}.json").read_text())
+    full = json.loads((ROOT / "docs" / "generated" / "data" / f"{name}.json").read_text())
+    assert quick["quick"] is True and full["quick"] is False
+    quick.pop("quick"), full.pop("quick")
+    assert shape_differences(full, quick) == [], f"run python docs/gen/{name}.py"
+
+
 @pytest.mark.parametrize(
     ("name", "page"),
     [("config_reference", "reference/config.md"), ("cli_reference", "reference/cli.md")],

@@ -4,6 +4,19 @@ Every generator computes its figures from real runs of voltage-asmc (the public 
 the command line) and writes Markdown fragments into ``docs/generated/``, which the
 pages pull in with ``--8<--`` (pymdownx.snippets). Each fragment ends with a line that
 says what was measured, the command that reproduces it and the class of machine.
+
+A run generator is two functions, so that CI can tell a stale fragment without the
+minutes of its study (``tests/test_docs_fragments.py``):
+
+* ``measure(quick, out) -> dict``: runs the study and returns what it measured, as plain
+  JSON data (numbers, strings, lists, dicts with string keys); it may write pictures
+  beside ``out``;
+* ``render(data) -> {fragment name: text}``: the Markdown, from that data alone.
+
+:func:`generator_main` runs both, and stores the data as ``data/<generator>.json`` beside
+the fragments: CI renders every committed data file again and compares it with the
+committed fragments, and compares the shape of a quick run's data with the committed
+data's (:func:`shape_differences`).
 """
 
 from __future__ import annotations
@@ -11,6 +24,7 @@ from __future__ import annotations
 import argparse
 import csv
 import inspect
+import json
 import math
 import os
 import platform
@@ -23,6 +37,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "docs" / "generated"
+#: the measured data of each run generator, ``data/<generator>.json``
+DATA = "data"
 
 
 def ensure_src_on_path() -> None:
@@ -80,25 +96,26 @@ def versions() -> str:
     return ", ".join(parts)
 
 
-def _generator_command(quick: bool) -> str:
-    """The command that rewrites the fragments of the calling generator, e.g.
-    ``python docs/gen/sweeps.py --quick`` (the generator is the file that called
-    :func:`provenance`)."""
-    caller = Path(inspect.stack(0)[2].filename).resolve()
-    script = caller.relative_to(ROOT).as_posix() if caller.is_relative_to(ROOT) else caller.name
-    return f"python {script}" + (" --quick" if quick else "")
+def machine() -> dict[str, str]:
+    """Where a study ran: ``{"hardware": hardware_class(), "versions": versions()}``."""
+    return {"hardware": hardware_class(), "versions": versions()}
 
 
-def provenance(what: str, command: str, quick: bool, quick_note: str = "") -> str:
-    """The closing line of a fragment: what was measured, how to repeat it, where.
+def provenance(
+    what: str, command: str, data: dict, quick_note: str = "", verb: str = "Measured"
+) -> str:
+    """The closing line of a fragment: what was measured, how to repeat it, where (the
+    ``machine`` that :func:`generator_main` stored in ``data``).
 
-    In quick mode the figures are not those of ``command``: the fragment then names the
-    generator's ``--quick`` run that made it, and ``command`` as the full study."""
-    where = f"Measured on a {hardware_class()} ({versions()})."
+    In quick mode (``data["quick"]``) the figures are not those of ``command``: the
+    fragment then names the generator's ``--quick`` run that made it, and ``command`` as
+    the full study."""
+    quick = data["quick"]
+    where = f"{verb} on a {data['machine']['hardware']} ({data['machine']['versions']})."
     if not quick:
         return f"*{what} Reproduce with `{command}`. {where}*\n"
     note = f" ({quick_note})" if quick_note else ""
-    generator = _generator_command(True)
+    generator = f"python docs/gen/{data['generator']}.py --quick"
     return (
         f'!!! warning "Quick mode"\n    These figures come from `{generator}`{note}, a '
         f"shortened run that the tests also make. `{generator.removesuffix(' --quick')}` "
@@ -134,6 +151,83 @@ def fmt(x: float, digits: int = 3) -> str:
 def per_joint(values: Sequence[float], digits: int = 3) -> str:
     """'a / b / c' for per-joint values."""
     return " / ".join(fmt(v, digits) for v in values)
+
+
+def plain(data: object) -> object:
+    """``data`` as :func:`render` finds it in the stored file (a JSON round trip: tuples
+    become lists, keys strings), so that rendering fresh data and stored data agree."""
+    return json.loads(json.dumps(data))
+
+
+def generator_main(
+    doc: str, measure, render, argv: list[str] | None = None, name: str | None = None
+) -> int:
+    """The command line of a run generator (see the module's docstring).
+
+    ``--quick``: the shortened study; ``--out DIR``: where the fragments go (the data in
+    ``DIR/data/``); ``--render``: no study, render the data stored in ``DIR/data/`` again
+    (after a change of the wording only)."""
+    ap = parser(doc.splitlines()[0])
+    ap.add_argument(
+        "--render",
+        action="store_true",
+        help="render the stored data again without running the study",
+    )
+    args = ap.parse_args(argv)
+    if name is None:
+        name = Path(inspect.stack(0)[1].filename).stem
+    path = args.out / DATA / f"{name}.json"
+    if args.render:
+        data = json.loads(path.read_text())
+    else:
+        payload = measure(args.quick, args.out)
+        data = plain({"generator": name, "quick": args.quick, "machine": machine(), **payload})
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+        print(f"written {path}")
+    for fragment, text in render(data).items():
+        write(args.out, fragment, text)
+    return 0
+
+
+def shape_differences(full: object, quick: object, where: str = "data") -> list[str]:
+    """Where ``quick`` (a quick run's data) is not shaped like ``full`` (the committed
+    data): a dict with other keys, a value of another kind (text, number, list, dict),
+    or a list item shaped unlike the full list's first item. Numbers and the lengths of
+    lists may differ (a quick run is shorter and may take fewer robots); ``null`` and a
+    number are the same kind (a metric a short run cannot give)."""
+
+    def kind(x: object) -> str:
+        if isinstance(x, bool):
+            return "bool"
+        if x is None or isinstance(x, (int, float)):
+            return "number"
+        return type(x).__name__
+
+    if kind(full) != kind(quick):
+        return [f"{where}: {kind(full)} in the committed data, {kind(quick)} in the quick run"]
+    out: list[str] = []
+    if isinstance(full, dict):
+        assert isinstance(quick, dict)
+        if set(full) != set(quick):
+            only_full = sorted(set(full) - set(quick))
+            only_quick = sorted(set(quick) - set(full))
+            out.append(
+                f"{where}: keys only committed {only_full}, only in the quick run {only_quick}"
+            )
+        for key in sorted(set(full) & set(quick)):
+            out += shape_differences(full[key], quick[key], f"{where}.{key}")
+    elif isinstance(full, list) and full:
+        assert isinstance(quick, list)
+        # a list of one length is a record (compared item by item), else a collection
+        # of like items (each compared with the committed first)
+        if len(full) == len(quick):
+            pairs = list(zip(full, quick, strict=True))
+        else:
+            pairs = [(full[0], q) for q in quick]
+        for i, (f, q) in enumerate(pairs):
+            out += shape_differences(f, q, f"{where}[{i}]")
+    return out
 
 
 def write(out: Path, name: str, text: str) -> Path:

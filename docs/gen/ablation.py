@@ -15,6 +15,7 @@ normalised. Writes ``ablation_terms.md``, ``ablation_estimates.md``,
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
@@ -25,11 +26,10 @@ from _common import (
     ROOT,
     ensure_src_on_path,
     fmt,
+    generator_main,
     md_table,
-    parser,
     per_joint,
     provenance,
-    write,
 )
 
 ensure_src_on_path()
@@ -89,47 +89,58 @@ def _cases() -> list[tuple[str, list[str]]]:
     ]
 
 
-def terms_table(runs: dict[str, va.Result]) -> str:
-    rows = []
-    for label, r in runs.items():
-        mt = r.metrics
-        keys = ("steady_rms_error", "steady_max_error", "disturbance_peak_error", "chattering")
-        rows.append([label, *(per_joint(mt[k]) for k in keys)])
-    head = ["law", "steady_rms_error [rad, rad, m]", "steady_max_error",
-            "disturbance_peak_error", "chattering [V/s]"]  # fmt: skip
-    return md_table(head, rows)
+def joint_values(values) -> list[float | None]:
+    """Per-joint values as data: None for a metric the run cannot give (NaN, e.g. the
+    disturbance's peak error of a run that ends before the pulse)."""
+    return [None if math.isnan(v) else float(v) for v in values]
 
 
-def estimates_table(full: va.Result, pulse: float) -> str:
-    """The estimates of the full law: rho_hat and eps_hat at the end against the pulse,
-    p_0 where x = sin(omega0 t) = +1 and -1 (7 s and 21 s)."""
+def joints(values: list[float | None]) -> str:
+    """:func:`per_joint` of stored values ('n/a' for None, as for NaN)."""
+    return per_joint([math.nan if v is None else v for v in values])
+
+
+def case_data(label: str, overrides: list[str], r: va.Result) -> dict:
+    """A run of the first table: its label, overrides and per-joint metrics."""
+    keys = ("steady_rms_error", "steady_max_error", "disturbance_peak_error", "chattering")
+    metrics = {k: joint_values(r.metrics[k]) for k in keys}
+    return {"label": label, "overrides": overrides, "metrics": metrics}
+
+
+def estimates(full: va.Result) -> list[dict]:
+    """The estimates of the full law per joint: rho_hat and eps_hat at the end, max
+    abs(Y_hat), p_0 where x = sin(omega0 t) = +1 and -1 (7 s and 21 s; None when the run
+    is shorter)."""
     t = full.t
     rows = []
     for j, joint in enumerate(full.joint_names):
         p0 = full["P_hat"][:, 0, j]
-        cells = [joint, fmt(full["rho_hat"][-1, j]), fmt(full["eps_hat"][-1, j]),
-                 fmt(np.max(np.abs(full["Y_hat"][:, j])))]  # fmt: skip
-        for at in (7.0, 21.0):
-            cells.append(fmt(p0[np.searchsorted(t, at)]) if t[-1] >= at else "-")
-        rows.append(cells)
-    head = ["joint", "rho_hat at the end [V]", "eps_hat at the end [V]", "max abs(Y_hat) [V]",
-            "p_0 at 7 s [V]", "p_0 at 21 s [V]"]  # fmt: skip
-    return md_table(head, rows, "lrrrrr") + f"\nThe pulse is {pulse:g} V on every motor.\n"
+        at = {f"p0_{s:g}s": float(p0[np.searchsorted(t, s)]) if t[-1] >= s else None
+              for s in (7.0, 21.0)}  # fmt: skip
+        rows.append({"joint": joint, "rho_hat_end": float(full["rho_hat"][-1, j]),
+                     "eps_hat_end": float(full["eps_hat"][-1, j]),
+                     "Y_hat_max": float(np.max(np.abs(full["Y_hat"][:, j]))), **at})  # fmt: skip
+    return rows
 
 
-def gain_table(quick: bool) -> tuple[str, float]:
+def gain_runs(quick: bool) -> tuple[list[dict], float]:
     """The number of terms m with theta normalised to the full law's mean loop gain, and
-    with theta = 750 (the loop gain then grows with m)."""
+    with theta = 750 (the loop gain then grows with m); the wall time [s]."""
     rows, start = [], time.perf_counter()
     for m in (0, 1, 2, 4, 6, 8):
         theta = normalised_theta(m)
         fixed = run([f"controller.terms={m}"], quick).metrics
         norm = run([f"controller.terms={m}", f"controller.theta={theta:.6g}"], quick).metrics
-        rows.append([m, fmt(mean_gain(m)), fmt(theta), per_joint(fixed["steady_rms_error"]),
-                     per_joint(norm["steady_rms_error"])])  # fmt: skip
-    head = ["m", "mean abs(Psi)^2", "theta normalised", "steady_rms_error, theta = 750",
-            "steady_rms_error, theta normalised"]  # fmt: skip
-    return md_table(head, rows, "rrrll"), time.perf_counter() - start
+        rows.append(
+            {
+                "m": m,
+                "mean_gain": mean_gain(m),
+                "theta": theta,
+                "steady_rms_error_fixed": joint_values(fixed["steady_rms_error"]),
+                "steady_rms_error_normalised": joint_values(norm["steady_rms_error"]),
+            }
+        )
+    return rows, time.perf_counter() - start
 
 
 def figure(runs: dict[str, va.Result], path: Path) -> None:
@@ -166,30 +177,83 @@ def figure(runs: dict[str, va.Result], path: Path) -> None:
     plt.close(fig)
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    quick = args.quick
+def measure(quick: bool, out: Path) -> dict:
+    """The five runs of the first table (and the figure from them), the full law's
+    estimates, the twelve runs of the terms table."""
     start = time.perf_counter()
     runs = {label: run(sets, quick) for label, sets in _cases()}
     wall = time.perf_counter() - start
-    cmds = "; ".join(f"`{command(s)}`" for _, s in _cases()[1:])
-    what = f"The proposed controller on configs/scara.yaml, {len(runs)} runs ({wall:.0f} s wall)."
-    write(
-        args.out,
-        "ablation_terms.md",
-        terms_table(runs) + "\n" + provenance(what, cmds.strip("`"), quick, QUICK_NOTE),
-    )
     full = runs["full law (paper's gains)"]
-    pulse = float(full.config["disturbance"]["amplitude"])
+    figure(runs, figure_path(out, "ablation_estimates.png"))
+    gain, gain_wall = gain_runs(quick)
+    return {
+        "cases": [case_data(label, sets, runs[label]) for label, sets in _cases()],
+        "cases_wall_s": wall,
+        "estimates": estimates(full),
+        "pulse": float(full.config["disturbance"]["amplitude"]),
+        "gain": gain,
+        "gain_wall_s": gain_wall,
+    }
+
+
+def terms_table(cases: list[dict]) -> str:
+    rows = []
+    for case in cases:
+        mt = case["metrics"]
+        keys = ("steady_rms_error", "steady_max_error", "disturbance_peak_error", "chattering")
+        rows.append([case["label"], *(joints(mt[k]) for k in keys)])
+    head = ["law", "steady_rms_error [rad, rad, m]", "steady_max_error",
+            "disturbance_peak_error", "chattering [V/s]"]  # fmt: skip
+    return md_table(head, rows)
+
+
+def estimates_table(rows: list[dict], pulse: float) -> str:
+    cells = []
+    for r in rows:
+        p0 = [fmt(r[k]) if r[k] is not None else "-" for k in ("p0_7s", "p0_21s")]
+        cells.append([r["joint"], fmt(r["rho_hat_end"]), fmt(r["eps_hat_end"]),
+                      fmt(r["Y_hat_max"]), *p0])  # fmt: skip
+    head = ["joint", "rho_hat at the end [V]", "eps_hat at the end [V]", "max abs(Y_hat) [V]",
+            "p_0 at 7 s [V]", "p_0 at 21 s [V]"]  # fmt: skip
+    return md_table(head, cells, "lrrrrr") + f"\nThe pulse is {pulse:g} V on every motor.\n"
+
+
+def gain_table(gain: list[dict]) -> str:
+    rows = [[r["m"], fmt(r["mean_gain"]), fmt(r["theta"]),
+             joints(r["steady_rms_error_fixed"]), joints(r["steady_rms_error_normalised"])]
+            for r in gain]  # fmt: skip
+    head = ["m", "mean abs(Psi)^2", "theta normalised", "steady_rms_error, theta = 750",
+            "steady_rms_error, theta normalised"]  # fmt: skip
+    return md_table(head, rows, "rrrll")
+
+
+def render(data: dict) -> dict[str, str]:
+    cases = data["cases"]
+    cmds = "; ".join(f"`{command(c['overrides'])}`" for c in cases[1:])
+    what = (
+        f"The proposed controller on configs/scara.yaml, {len(cases)} runs "
+        f"({data['cases_wall_s']:.0f} s wall)."
+    )
+    terms = terms_table(cases) + "\n" + provenance(what, cmds.strip("`"), data, QUICK_NOTE)
     what = "The estimator states of the full law's run above."
-    write(args.out, "ablation_estimates.md", estimates_table(full, pulse) + "\n"
-          + provenance(what, command([]), quick, QUICK_NOTE))  # fmt: skip
-    figure(runs, figure_path(args.out, "ablation_estimates.png"))
-    table, wall = gain_table(quick)
-    what = f"The proposed controller with m + 1 Legendre terms, 12 runs ({wall:.0f} s wall)."
-    cmd = command(["controller.terms=6", f"controller.theta={normalised_theta(6):.6g}"])
-    write(args.out, "ablation_gain.md", table + "\n" + provenance(what, cmd, quick, QUICK_NOTE))
-    return 0
+    line = provenance(what, command(cases[0]["overrides"]), data, QUICK_NOTE)
+    estimates = estimates_table(data["estimates"], data["pulse"]) + "\n" + line
+    gain = data["gain"]
+    what = (
+        f"The proposed controller with m + 1 Legendre terms, {2 * len(gain)} runs "
+        f"({data['gain_wall_s']:.0f} s wall)."
+    )
+    theta6 = next(r["theta"] for r in gain if r["m"] == 6)
+    cmd = command(["controller.terms=6", f"controller.theta={theta6:.6g}"])
+    return {
+        "ablation_terms.md": terms,
+        "ablation_estimates.md": estimates,
+        "ablation_gain.md": gain_table(gain) + "\n" + provenance(what, cmd, data, QUICK_NOTE),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

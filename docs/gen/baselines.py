@@ -16,9 +16,10 @@ from __future__ import annotations
 
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, provenance, write
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance
 
 ensure_src_on_path()
 
@@ -48,6 +49,10 @@ RUNS = {
     ),
 }
 
+#: the pulse's window [s]: the pulse and as long again after it (quick: the short pulse)
+PULSE = (10.0, 14.0)
+PULSE_QUICK = (1.5, 2.5)
+
 
 def configs(quick: bool) -> dict[str, object]:
     short = ["simulation.duration=3", "disturbance.start=1.5", "disturbance.width=0.5"]
@@ -59,17 +64,18 @@ def configs(quick: bool) -> dict[str, object]:
 
 
 def windows(t: np.ndarray, e: np.ndarray, quick: bool) -> list[float]:
-    start, stop = (1.5, 2.5) if quick else (10.0, 14.0)
+    start, stop = PULSE_QUICK if quick else PULSE
     after = np.abs(e[t >= 1.0]).max()
     before = np.abs(e[(t >= 1.0) & (t < start)]).max()
     pulse = np.abs(e[(t >= start) & (t <= stop)]).max()
-    return [after, before, pulse]
+    return [float(after), float(before), float(pulse)]
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+def measure(quick: bool, out: Path) -> dict:
+    """One record per run of :data:`RUNS` (max abs(e) after 1 s, before the pulse, in
+    its window [rad, m], or diverged), the pulse window [s], the wall [s]."""
     start = time.perf_counter()
-    cfgs = configs(args.quick)
+    cfgs = configs(quick)
     setups = {label: build(cfg) for label, cfg in cfgs.items()}
     grid = [label for label in setups if not RUNS[label][1]]
     runs = dict(zip(grid, run_batch([setups[label] for label in grid], full=False), strict=True))
@@ -78,27 +84,41 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for label, (_, _, floor) in RUNS.items():
         run = runs[label]
-        if run.error is not None:
-            rows.append([label, "diverged", "", "", floor and fmt(floor, 2)])
-            continue
-        e = run.signals["q_d"] - run.signals["q"]
-        after, before, pulse = windows(run.t, e, args.quick)
-        rows.append([label, fmt(after, 2), fmt(before, 2), fmt(pulse, 2), floor and fmt(floor, 2)])
-    wall = time.perf_counter() - start
-    pulse = "1.5-2.5 s" if args.quick else "10-14 s"
-    before = "1-1.5 s" if args.quick else "1-10 s"
+        row = {"label": label, "floor": floor or None, "diverged": run.error is not None}
+        row.update(after=None, before=None, pulse=None)
+        if run.error is None:
+            e = run.signals["q_d"] - run.signals["q"]
+            row["after"], row["before"], row["pulse"] = windows(run.t, e, quick)
+        rows.append(row)
+    window = PULSE_QUICK if quick else PULSE
+    return {"rows": rows, "pulse_window_s": list(window), "wall_s": time.perf_counter() - start}
+
+
+def render(data: dict) -> dict[str, str]:
+    rows = []
+    for r in data["rows"]:
+        floor = fmt(r["floor"], 2) if r["floor"] is not None else ""
+        if r["diverged"]:
+            rows.append([r["label"], "diverged", "", "", floor])
+        else:
+            rows.append([r["label"], *(fmt(r[k], 2) for k in ("after", "before", "pulse")), floor])
+    start, stop = data["pulse_window_s"]
     head = [
         "controller",
         "max abs(e) after 1 s [rad, m]",
-        f"before the pulse, {before}",
-        f"pulse window, {pulse}",
+        f"before the pulse, 1-{start:g} s",
+        f"pulse window, {start:g}-{stop:g} s",
         "the floor (issue 19)",
     ]
+    wall = data["wall_s"]
     what = f"{len(rows)} runs of configs/scara.yaml with the 2 V pulse, {wall:.0f} s wall."
     cmd = 'voltage-asmc simulate configs/scara.yaml --set "controller={type: vcs, kp: 20}"'
-    text = md_table(head, rows, "lrrrr") + "\n" + provenance(what, cmd, args.quick, "3 s runs")
-    write(args.out, "baselines_scara.md", text)
-    return 0
+    text = md_table(head, rows, "lrrrr") + "\n" + provenance(what, cmd, data, "3 s runs")
+    return {"baselines_scara.md": text}
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ import tempfile
 from pathlib import Path
 
 import yaml
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, provenance, run_timed, write
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance, run_timed
 
 SPEC = ROOT / "configs" / "benchmark.yaml"
 EXTENDED = ROOT / "configs" / "benchmark-extended.yaml"
@@ -156,47 +156,82 @@ def run_benchmark_cli(spec: Path, out: Path, extra: list[str]) -> tuple[list[dic
     return rows, yaml.safe_load((out / "benchmark.yaml").read_text()), wall
 
 
-def fragments(args, name: str, spec: Path, command: str, extra: list[str], tmp: Path) -> Path:
-    """Run one benchmark file and write its three fragments (``<name>_*.md``)."""
-    out = tmp / name
+#: the fields of a leaderboard row that the fragments show (figures: a number or None)
+FIELDS = ("robot", "controller", "scenario", "status")
+FIGURES = ("max_error", "rms_error", "effort", "chattering", "saturation_time")
+
+
+def _record(row: dict) -> dict:
+    """A leaderboard row as stored: its names and status, its figures (None: none)."""
+    record = {k: row[k] for k in FIELDS}
+    for key in FIGURES:
+        value = _value(row, key)
+        record[key] = value if math.isfinite(value) else None
+    return record
+
+
+def study(spec: Path, command: str, extra: list[str], out: Path) -> dict:
+    """Run one benchmark file: its command, rows (leaderboard order), robots, scenarios,
+    controllers and wall [s]."""
     rows, written, wall = run_benchmark_cli(spec, out, extra)
-    robots, scenarios = written["robots"], written["scenarios"]
-    note = provenance(f"`{command}` ({len(rows)} runs, `--jobs 2`).", command,
-                      args.quick, QUICK_NOTE)  # fmt: skip
-    write(args.out, f"{name}_leaderboard.md", leaderboard(rows, robots, scenarios) + "\n" + note)
-    write(args.out, f"{name}_findings.md", findings(rows, robots, scenarios) + "\n" + note)
-    timing = md_table(["runs", "robots x controllers x scenarios", "wall [s]"],
-                      [[len(rows), f"{len(robots)} x {len(written['controllers'])} x "
-                        f"{len(scenarios)}", fmt(wall)]], "rlr")  # fmt: skip
-    write(args.out, f"{name}_timing.md", timing + "\n" + note)
-    return out
+    return {
+        "command": command,
+        "rows": [_record(r) for r in rows],
+        "robots": list(written["robots"]),
+        "scenarios": list(written["scenarios"]),
+        "controllers": list(written["controllers"]),
+        "wall_s": wall,
+    }
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+def measure(quick: bool, out: Path) -> dict:
+    """Both benchmark files (``benchmark`` and ``benchmark_extended``, see the module's
+    docstring); writes the heatmap of the first beside ``out``."""
     ensure_src_on_path()
     extended = yaml.safe_load(EXTENDED.read_text())["scenarios"]
     only = ["--scenarios", ",".join(extended)]
+    part = ["--robots", "scara"] if quick else []
     with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
-        part = ["--robots", "scara"] if args.quick else []
-        spec = quick_spec(tmp, SPEC) if args.quick else SPEC
-        out = fragments(args, "benchmark", spec, COMMAND, part, tmp)
-        _heatmap(out, spec, args.out.parent / "benchmark_heatmap.png")
-        spec = quick_spec(tmp, EXTENDED) if args.quick else EXTENDED
+        folder = Path(tmp)
+        spec = quick_spec(folder, SPEC) if quick else SPEC
+        main_data = study(spec, COMMAND, part, folder / "benchmark")
+        _heatmap(folder / "benchmark", spec, out.parent / "benchmark_heatmap.png")
+        spec = quick_spec(folder, EXTENDED) if quick else EXTENDED
         command = f"voltage-asmc benchmark configs/benchmark-extended.yaml {' '.join(only)}"
-        fragments(args, "benchmark_extended", spec, command, only + part, tmp)
-    return 0
+        extended_data = study(spec, command, only + part, folder / "benchmark_extended")
+    return {"benchmark": main_data, "benchmark_extended": extended_data}
+
+
+def render(data: dict) -> dict[str, str]:
+    fragments = {}
+    for name in ("benchmark", "benchmark_extended"):
+        part = data[name]
+        rows, robots, scenarios = part["rows"], part["robots"], part["scenarios"]
+        command = part["command"]
+        note = provenance(f"`{command}` ({len(rows)} runs, `--jobs 2`).", command,
+                          data, QUICK_NOTE)  # fmt: skip
+        fragments[f"{name}_leaderboard.md"] = leaderboard(rows, robots, scenarios) + "\n" + note
+        fragments[f"{name}_findings.md"] = findings(rows, robots, scenarios) + "\n" + note
+        timing = md_table(["runs", "robots x controllers x scenarios", "wall [s]"],
+                          [[len(rows), f"{len(robots)} x {len(part['controllers'])} x "
+                            f"{len(scenarios)}", fmt(part["wall_s"])]], "rlr")  # fmt: skip
+        fragments[f"{name}_timing.md"] = timing + "\n" + note
+    return fragments
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 def _heatmap(out: Path, spec: Path, target: Path) -> None:
-    """The report's heatmap as a PNG for the page."""
+    """The report's heatmap (of the benchmark in ``out``) as a PNG for the page."""
     from voltage_asmc.results.figures.style import style
     from voltage_asmc.studies.benchmark_report import heatmap
     from voltage_asmc.studies.benchmark_spec import load_benchmark
 
     rows = json.loads((out / "leaderboard.json").read_text())
     bm = load_benchmark(spec, only={"robots": sorted({r["robot"] for r in rows})})
+    target.parent.mkdir(parents=True, exist_ok=True)
     with style():
         heatmap(rows, bm).savefig(target, dpi=200)
     print(f"written {target}")

@@ -12,13 +12,15 @@ Each table is a set of ``voltage_asmc.simulate`` runs of configs/scara.yaml with
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 import timeit
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, md_table, parser, per_joint, provenance, write
+from _common import ROOT, ensure_src_on_path, generator_main, md_table, per_joint, provenance
 
 ensure_src_on_path()
 
@@ -43,8 +45,19 @@ def command(overrides: Sequence[str], config: str = "configs/scara.yaml") -> str
     return f"voltage-asmc simulate {config} {sets}".strip()
 
 
-def m(result: va.Result, key: str, digits: int = 3) -> str:
-    return per_joint(result.metrics[key], digits)
+def values(x: Sequence[float]) -> list[float | None]:
+    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
+    return [None if math.isnan(v) else float(v) for v in x]
+
+
+def metrics(result: va.Result, *keys: str) -> dict[str, list[float | None]]:
+    """{key: per-joint values} of the run's metrics ``keys``."""
+    return {key: values(result.metrics[key]) for key in keys}
+
+
+def shown(x: Sequence[float | None], digits: int = 3) -> str:
+    """'a / b / c' of per-joint values (None: n/a)."""
+    return per_joint([math.nan if v is None else v for v in x], digits)
 
 
 # ------------------------------------------------------------------ bases
@@ -59,7 +72,7 @@ def basis_cost(name: str, terms: int, calls: int = 20_000) -> float:
     return best / calls * 1e6
 
 
-def bases(quick: bool) -> str:
+def measure_bases(quick: bool) -> dict:
     cases = [
         ("legendre (m = 4)", "legendre", 4),
         ("chebyshev (m = 4)", "chebyshev", 4),
@@ -69,14 +82,26 @@ def bases(quick: bool) -> str:
     for label, name, terms in cases:
         r = run([f"controller.basis={name}", f"controller.terms={terms}"], quick)
         rows.append(
-            [
-                label,
-                m(r, "steady_rms_error"),
-                m(r, "rms_voltage"),
-                m(r, "chattering"),
-                f"{basis_cost(name, terms):.1f}",
-            ]
+            {
+                "label": label,
+                **metrics(r, "steady_rms_error", "rms_voltage", "chattering"),
+                "basis_cost_us": basis_cost(name, terms),
+            }
         )
+    return {"rows": rows}
+
+
+def render_bases(data: dict) -> str:
+    rows = [
+        [
+            r["label"],
+            shown(r["steady_rms_error"]),
+            shown(r["rms_voltage"]),
+            shown(r["chattering"]),
+            f"{r['basis_cost_us']:.1f}",
+        ]
+        for r in data["rows"]
+    ]
     head = [
         "basis",
         "steady_rms_error joint1 / 2 / 3",
@@ -87,18 +112,25 @@ def bases(quick: bool) -> str:
     return md_table(head, rows)
 
 
-def terms(quick: bool) -> str:
+def measure_terms(quick: bool) -> dict:
     rows = []
     for m_ in (0, 1, 2, 3, 4, 6, 8):
         r = run([f"controller.terms={m_}"], quick)
-        rows.append(
-            [
-                f"{m_}" + (" (default)" if m_ == 4 else ""),
-                m(r, "steady_rms_error"),
-                m(r, "steady_max_error"),
-                m(r, "chattering"),
-            ]
-        )
+        keys = ("steady_rms_error", "steady_max_error", "chattering")
+        rows.append({"terms": m_, "default": m_ == 4, **metrics(r, *keys)})
+    return {"rows": rows}
+
+
+def render_terms(data: dict) -> str:
+    rows = [
+        [
+            f"{r['terms']}" + (" (default)" if r["default"] else ""),
+            shown(r["steady_rms_error"]),
+            shown(r["steady_max_error"]),
+            shown(r["chattering"]),
+        ]
+        for r in data["rows"]
+    ]
     head = [
         "terms m (zeta_0..zeta_m)",
         "steady_rms_error joint1 / 2 / 3",
@@ -111,7 +143,7 @@ def terms(quick: bool) -> str:
 # ------------------------------------------------------------------ switching
 
 
-def switching(quick: bool) -> str:
+def measure_switching(quick: bool) -> dict:
     cases = [
         ("sign (eq. 32)", []),
         ("sat, phi = 0.005", ["controller.switching=sat", "controller.phi=0.005"]),
@@ -122,7 +154,15 @@ def switching(quick: bool) -> str:
     rows = []
     for label, sets in cases:
         r = run([SMC, *sets], quick)
-        rows.append([label, m(r, "chattering", 2), m(r, "steady_rms_error", 2)])
+        rows.append({"label": label, **metrics(r, "chattering", "steady_rms_error")})
+    return {"rows": rows}
+
+
+def render_switching(data: dict) -> str:
+    rows = [
+        [r["label"], shown(r["chattering"], 2), shown(r["steady_rms_error"], 2)]
+        for r in data["rows"]
+    ]
     head = ["SMC switching", "chattering [V/s] joint1 / 2 / 3", "steady_rms_error joint1 / 2 / 3"]
     return md_table(head, rows)
 
@@ -130,13 +170,14 @@ def switching(quick: bool) -> str:
 # ------------------------------------------------------------------ sensors
 
 
-def velocity_error(result: va.Result, after: float) -> str:
-    """rms of q_dot_meas - q_dot for t >= after, per joint (0 without a velocity estimate)."""
+def velocity_error(result: va.Result, after: float) -> list[float | None]:
+    """rms of q_dot_meas - q_dot for t >= after, per joint ([] without a velocity
+    estimate)."""
     if "q_dot_meas" not in result.signals:
-        return "0"
+        return []
     late = result.t >= after
     diff = result["q_dot_meas"][late] - result["q_dot"][late]
-    return per_joint(np.sqrt(np.mean(diff**2, axis=0)), 2)
+    return values(np.sqrt(np.mean(diff**2, axis=0)))
 
 
 COARSE = ["sensors.counts_per_rev=4096", "sensors.metres_per_count=1e-5"]
@@ -146,7 +187,7 @@ LEVANT = ["sensors.velocity=levant", "sensors.levant_L=20", "sensors.levant_subs
 NOISE = ["sensors.noise_std=1e-5"]
 
 
-def sensors(quick: bool) -> str:
+def measure_sensors(quick: bool) -> dict:
     cases = [
         ("ideal (the paper)", []),
         ("4096 counts/rev, 10 um/count, velocity measured", COARSE),
@@ -162,14 +203,26 @@ def sensors(quick: bool) -> str:
         r = run(sets, quick)
         after = r.config["metrics"]["steady_after"]
         rows.append(
-            [
-                label,
-                m(r, "steady_rms_error"),
-                m(r, "rms_voltage"),
-                m(r, "chattering", 2),
-                velocity_error(r, after),
-            ]
+            {
+                "label": label,
+                **metrics(r, "steady_rms_error", "rms_voltage", "chattering"),
+                "velocity_error": velocity_error(r, after),
+            }
         )
+    return {"rows": rows}
+
+
+def render_sensors(data: dict) -> str:
+    rows = [
+        [
+            r["label"],
+            shown(r["steady_rms_error"]),
+            shown(r["rms_voltage"]),
+            shown(r["chattering"], 2),
+            shown(r["velocity_error"], 2) if r["velocity_error"] else "0",
+        ]
+        for r in data["rows"]
+    ]
     head = [
         "sensors",
         "steady_rms_error joint1 / 2 / 3",
@@ -183,16 +236,18 @@ def sensors(quick: bool) -> str:
 # ------------------------------------------------------------------ payload
 
 
-def after_event(result: va.Result, t0: float) -> tuple[str, str, str]:
+def after_event(result: va.Result, t0: float) -> dict[str, list[float | None]]:
+    """RMS and max of abs(e) and max abs(U) for t >= t0, per joint."""
     late = result.t >= t0
     e = np.abs(result["q_d"][late] - result["q"][late])
-    rms = np.sqrt(np.mean(e**2, axis=0))
-    peak = np.max(e, axis=0)
-    u = np.max(np.abs(result["U"][late]), axis=0)
-    return per_joint(rms), per_joint(peak), per_joint(u)
+    return {
+        "rms_error": values(np.sqrt(np.mean(e**2, axis=0))),
+        "max_abs_error": values(np.max(e, axis=0)),
+        "max_abs_voltage": values(np.max(np.abs(result["U"][late]), axis=0)),
+    }
 
 
-def payload(quick: bool) -> str:
+def measure_payload(quick: bool) -> dict:
     extra = QUICK if quick else []
     t0 = 1.0 if quick else 14.0
     nominal = va.run_comparison(va.load_config(SCARA, overrides=extra))
@@ -201,7 +256,13 @@ def payload(quick: bool) -> str:
     rows = []
     for name in ("asmc", "smc", "dsmc"):
         for label, runs in (("nominal", nominal), ("+ 2 kg", loaded)):
-            rows.append([name, label, *after_event(runs[name], t0)])
+            rows.append({"controller": name, "plant": label, **after_event(runs[name], t0)})
+    return {"event_s": t0, "rows": rows}
+
+
+def render_payload(data: dict) -> str:
+    keys = ("rms_error", "max_abs_error", "max_abs_voltage")
+    rows = [[r["controller"], r["plant"], *(shown(r[k]) for k in keys)] for r in data["rows"]]
     head = [
         "controller",
         "plant",
@@ -211,16 +272,16 @@ def payload(quick: bool) -> str:
     ]
     text = md_table(head, rows)
     return text + (
-        f"\nAll after the event (t >= {t0:g} s), joint1 / joint2 / joint3; computed from the "
-        "logged q, q_d and U of `voltage-asmc compare configs/scara-payload.yaml` and "
-        "`voltage-asmc compare configs/scara.yaml`.\n"
+        f"\nAll after the event (t >= {data['event_s']:g} s), joint1 / joint2 / joint3; "
+        "computed from the logged q, q_d and U of `voltage-asmc compare "
+        "configs/scara-payload.yaml` and `voltage-asmc compare configs/scara.yaml`.\n"
     )
 
 
 # ------------------------------------------------------------------ input delay
 
 
-def delay(quick: bool) -> str:
+def measure_delay(quick: bool) -> dict:
     cases = [
         ("asmc", 0.0),
         ("asmc", 0.001),
@@ -240,14 +301,24 @@ def delay(quick: bool) -> str:
     for name, seconds in cases:
         sets = [f'"controller={{type: {name}}}"', f"simulation.input_delay={seconds:g}"]
         r = run(sets, quick)
-        sat = np.asarray(r.metrics["saturation_fraction"])
-        voltage = m(r, "rms_voltage")
-        if sat.any():
+        keys = ("steady_rms_error", "rms_voltage", "saturation_fraction", "chattering")
+        rows.append({"controller": name, "input_delay_s": seconds, **metrics(r, *keys)})
+    return {"rows": rows}
+
+
+def render_delay(data: dict) -> str:
+    rows = []
+    for r in data["rows"]:
+        sat = r["saturation_fraction"]
+        voltage = shown(r["rms_voltage"])
+        if any(sat):
             voltage += (
                 " (saturated " + " / ".join(f"{100 * s:.0f}" for s in sat) + " % of the time)"
             )
+        seconds = r["input_delay_s"]
         label = "0" if seconds == 0 else f"{seconds * 1e3:g} ms"
-        rows.append([name, label, m(r, "steady_rms_error"), voltage, m(r, "chattering", 2)])
+        steady = shown(r["steady_rms_error"])
+        rows.append([r["controller"], label, steady, voltage, shown(r["chattering"], 2)])
     head = [
         "controller",
         "input_delay",
@@ -260,54 +331,70 @@ def delay(quick: bool) -> str:
 
 # ------------------------------------------------------------------ main
 
+#: fragment -> (measure, render, what the provenance line says, the command it gives)
 TABLES = {
     "beyond_bases.md": (
-        bases,
+        measure_bases,
+        render_bases,
         "Three runs of configs/scara.yaml, one per basis; basis cost: `Basis.evaluate` "
         "timed over 20,000 calls (best of 3).",
         command(["controller.basis=fourier", "controller.terms=2"]),
     ),
     "beyond_terms.md": (
-        terms,
+        measure_terms,
+        render_terms,
         "The proposed controller on configs/scara.yaml with m + 1 Legendre terms.",
         command(["controller.terms=6"]),
     ),
     "beyond_switching.md": (
-        switching,
+        measure_switching,
+        render_switching,
         "The paper's SMC on configs/scara.yaml with each switching function.",
         command([SMC, "controller.switching=sat", "controller.phi=0.1"]),
     ),
     "beyond_sensors.md": (
-        sensors,
+        measure_sensors,
+        render_sensors,
         "The proposed controller on configs/scara.yaml with each sensor model.",
         command(COARSE + FILTERED),
     ),
     "beyond_payload.md": (
-        payload,
+        measure_payload,
+        render_payload,
         "Each controller on the nominal plant and with the 2 kg payload.",
         "voltage-asmc compare configs/scara-payload.yaml",
     ),
     "beyond_delay.md": (
-        delay,
+        measure_delay,
+        render_delay,
         "Each controller on configs/scara.yaml with the input delay.",
         command(["simulation.input_delay=0.01"]),
     ),
 }
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = parser(__doc__.splitlines()[0])
-    ap.add_argument("--only", nargs="*", choices=list(TABLES), help="write only these tables")
-    args = ap.parse_args(argv)
-    for name, (make, what, cmd) in TABLES.items():
-        if args.only and name not in args.only:
-            continue
+def measure(quick: bool, out: Path) -> dict:
+    """{"tables": {fragment: what its study measured, with its wall [s]}}."""
+    tables = {}
+    for name, (study, *_) in TABLES.items():
         start = time.perf_counter()
-        text = make(args.quick)
-        wall = time.perf_counter() - start
-        what = f"{what} {wall:.0f} s wall for the table."
-        write(args.out, name, text + "\n" + provenance(what, cmd, args.quick, QUICK_NOTE))
-    return 0
+        data = study(quick)
+        tables[name] = {**data, "wall_s": time.perf_counter() - start}
+    return {"tables": tables}
+
+
+def render(data: dict) -> dict[str, str]:
+    out = {}
+    for name, (_, table, what, cmd) in TABLES.items():
+        measured = data["tables"][name]
+        text = table(measured)
+        what = f"{what} {measured['wall_s']:.0f} s wall for the table."
+        out[name] = text + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Tables of the page "Comparison with the baselines", from real runs of ``compare``.
 
-    python docs/gen/comparison.py [--quick] [--out DIR]
+    python docs/gen/comparison.py [--quick] [--render] [--out DIR]
 
 Runs ``voltage-asmc compare configs/scara.yaml`` (and, in full mode, the same on
 configs/ur5.yaml) through the command line, keeps the table it prints, and reads the
@@ -23,13 +23,24 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, provenance, write
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance
 
 ensure_src_on_path()
 
 import voltage_asmc as va  # noqa: E402
 
 QUICK = ["--set", "simulation.duration=3", "--set", "metrics.steady_after=1"]
+NAMES = ("asmc", "smc", "dsmc")
+#: the metrics of each run that the claims and the UR5 summary take (per joint)
+CLAIMED = (
+    "chattering",
+    "steady_rms_error",
+    "steady_max_error",
+    "disturbance_peak_error",
+    "max_abs_voltage",
+    "saturation_fraction",
+)
+QUICK_NOTE = "3 s runs, steady window from 1 s, no UR5"
 
 
 def run_compare(config: str, out: Path, quick: bool) -> str:
@@ -43,6 +54,16 @@ def run_compare(config: str, out: Path, quick: bool) -> str:
     return done.stdout
 
 
+def _values(values) -> list[float | None]:
+    """Per-joint floats for the data, None for NaN (a metric the run cannot give)."""
+    return [None if np.isnan(v) else float(v) for v in np.asarray(values, dtype=float)]
+
+
+def _array(values: list[float | None]) -> np.ndarray:
+    """The stored per-joint values back as floats (None -> NaN)."""
+    return np.asarray(values, dtype=float)
+
+
 def _range(values) -> str:
     """min to max over joints; "n/a" if a run cannot give the metric (e.g. no
     disturbance in a quick run)."""
@@ -50,10 +71,6 @@ def _range(values) -> str:
         return "n/a"
     lo, hi = float(np.min(values)), float(np.max(values))
     return fmt(lo) if fmt(lo) == fmt(hi) else f"{fmt(lo)} to {fmt(hi)}"
-
-
-def _metric(runs: dict[str, va.Result], name: str, key: str) -> np.ndarray:
-    return np.asarray(runs[name].metrics[key], dtype=float)
 
 
 def settle_time(result: va.Result, tol: float = 1e-3) -> np.ndarray:
@@ -69,15 +86,92 @@ def settle_time(result: va.Result, tol: float = 1e-3) -> np.ndarray:
     return np.asarray(out)
 
 
-def claims(runs: dict[str, va.Result]) -> str:
+def dsmc_reaching(result: va.Result) -> dict:
+    """The reaching condition of eq. (34), abs(delta1 Phi + Phi_dot) <= L, on the log.
+
+    Phi = Y + d = U - q_ddot (eq. 7, U the applied voltage), with q_ddot and Phi_dot
+    as central differences of the logged q_dot and Phi; from t = 1 s on. Returns delta1,
+    L and one record per joint.
+    """
+    gains = result.config["controller"]
+    delta1 = float(np.mean(gains["rho1"])) + float(np.mean(gains["b1"]))
+    L = float(np.mean(gains["L"]))
+    t = result.t
+    q_ddot = np.gradient(result["q_dot"], t, axis=0)
+    phi = result["U"] - q_ddot
+    phi_dot = np.gradient(phi, t, axis=0)
+    cond = np.abs(delta1 * phi + phi_dot)
+    late = t >= 1.0
+    sigma2 = result["sigma2"]
+    flips = np.sum(np.diff(np.sign(sigma2), axis=0) != 0, axis=0)
+    joints = []
+    for j, joint in enumerate(result.joint_names):
+        c = cond[late, j]
+        joints.append(
+            {
+                "joint": joint,
+                "rms_phi": float(np.sqrt(np.mean(phi[late, j] ** 2))),
+                "median_condition": float(np.median(c)),
+                "share_above_L": float(np.mean(c > L)),
+                "max_abs_sigma2": float(np.max(np.abs(sigma2[late, j]))),
+                "sign_changes_sigma2": int(flips[j]),
+            }
+        )
+    return {"delta1": delta1, "L": L, "joints": joints}
+
+
+def study(config: str, quick: bool) -> tuple[str, dict[str, va.Result], float]:
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "compare"
+        start = time.perf_counter()
+        table = run_compare(config, out, quick)
+        wall = time.perf_counter() - start
+        runs = {name: va.load_result(out / name) for name in NAMES}
+    return table, runs, wall
+
+
+def metrics_of(runs: dict[str, va.Result]) -> dict[str, dict[str, list[float | None]]]:
+    """{controller: {metric: per-joint values}} of the metrics in CLAIMED."""
+    return {n: {k: _values(runs[n].metrics[k]) for k in CLAIMED} for n in NAMES}
+
+
+def measure(quick: bool, out: Path) -> dict:
+    """The compare runs: the printed table, the claimed metrics of each controller, the
+    settle times, the DSMC's reaching condition, the walls [s]; the UR5 (full mode) as a
+    list of one record."""
+    printed, runs, wall = study("configs/scara.yaml", quick)
+    scara = {
+        "printed": printed,
+        "wall_s": wall,
+        "duration_s": float(runs["asmc"].config["simulation"]["duration"]),
+        "control_period_s": float(runs["asmc"].config["simulation"]["control_period"]),
+        "U_max_min": float(np.min(runs["asmc"].config["motors"]["U_max"])),
+        "metrics": metrics_of(runs),
+        "settle_time_s": {n: settle_time(runs[n]).tolist() for n in ("asmc", "dsmc")},
+        "dsmc_reaching": dsmc_reaching(runs["dsmc"]),
+    }
+    ur5 = []
+    if not quick:
+        _, runs, wall = study("configs/ur5.yaml", quick)
+        ur5.append({"wall_s": wall, "metrics": metrics_of(runs)})
+    return {"quick_args": QUICK if quick else [], "scara": scara, "ur5": ur5}
+
+
+def _metric(metrics: dict, key: str) -> dict[str, np.ndarray]:
+    return {n: _array(metrics[n][key]) for n in NAMES}
+
+
+def claims(scara: dict) -> str:
     """The paper's claims of Section V next to the measured ratios (ranges over joints)."""
-    chat = {n: _metric(runs, n, "chattering") for n in runs}
-    steady = {n: _metric(runs, n, "steady_rms_error") for n in runs}
-    steady_max = {n: _metric(runs, n, "steady_max_error") for n in runs}
-    peak = {n: _metric(runs, n, "disturbance_peak_error") for n in runs}
-    u_max = max(float(np.max(_metric(runs, n, "max_abs_voltage"))) for n in runs)
-    sat = max(float(np.max(_metric(runs, n, "saturation_fraction"))) for n in runs)
-    limit = float(np.min(runs["asmc"].config["motors"]["U_max"]))
+    m = scara["metrics"]
+    chat = _metric(m, "chattering")
+    steady = _metric(m, "steady_rms_error")
+    steady_max = _metric(m, "steady_max_error")
+    peak = _metric(m, "disturbance_peak_error")
+    u_max = max(float(np.max(v)) for v in _metric(m, "max_abs_voltage").values())
+    sat = max(float(np.max(v)) for v in _metric(m, "saturation_fraction").values())
+    limit = scara["U_max_min"]
+    settle = {n: _array(v) for n, v in scara["settle_time_s"].items()}
     rows = [
         [
             "SMC chatters, the proposed controller does not (Figs. 5, 8)",
@@ -117,7 +211,7 @@ def claims(runs: dict[str, va.Result]) -> str:
         [
             "the proposed controller tracks better than DSMC in the transient",
             "last time abs(e) > 1e-3 before the pulse, proposed / DSMC [s]",
-            f"{_range(settle_time(runs['asmc']))} / {_range(settle_time(runs['dsmc']))}",
+            f"{_range(settle['asmc'])} / {_range(settle['dsmc'])}",
         ],
         [
             "(not claimed) DSMC against the proposed controller on chattering",
@@ -125,56 +219,38 @@ def claims(runs: dict[str, va.Result]) -> str:
             _range(chat["dsmc"] / chat["asmc"]),
         ],
     ]
-    Ts = float(runs["asmc"].config["simulation"]["control_period"])
+    Ts = scara["control_period_s"]
     head = ["claim of Section V", "measured", f"value at Ts = {Ts * 1e3:g} ms (range over joints)"]
     return md_table(head, rows)
 
 
-def dsmc_reaching(result: va.Result) -> str:
-    """The reaching condition of eq. (34), abs(delta1 Phi + Phi_dot) <= L, on the log.
-
-    Phi = Y + d = U - q_ddot (eq. 7, U the applied voltage), with q_ddot and Phi_dot
-    as central differences of the logged q_dot and Phi; from t = 1 s on.
-    """
-    gains = result.config["controller"]
-    delta1 = float(np.mean(gains["rho1"])) + float(np.mean(gains["b1"]))
-    L = float(np.mean(gains["L"]))
-    t = result.t
-    q_ddot = np.gradient(result["q_dot"], t, axis=0)
-    phi = result["U"] - q_ddot
-    phi_dot = np.gradient(phi, t, axis=0)
-    cond = np.abs(delta1 * phi + phi_dot)
-    late = t >= 1.0
-    sigma2 = result["sigma2"]
-    flips = np.sum(np.diff(np.sign(sigma2), axis=0) != 0, axis=0)
-    rows = []
-    for j, joint in enumerate(result.joint_names):
-        c = cond[late, j]
-        rows.append(
-            [
-                joint,
-                fmt(float(np.sqrt(np.mean(phi[late, j] ** 2)))),
-                fmt(float(np.median(c))),
-                f"{100 * float(np.mean(c > L)):.0f} %",
-                fmt(float(np.max(np.abs(sigma2[late, j])))),
-                int(flips[j]),
-            ]
-        )
+def dsmc_table(reaching: dict) -> str:
+    rows = [
+        [
+            j["joint"],
+            fmt(j["rms_phi"]),
+            fmt(j["median_condition"]),
+            f"{100 * j['share_above_L']:.0f} %",
+            fmt(j["max_abs_sigma2"]),
+            j["sign_changes_sigma2"],
+        ]
+        for j in reaching["joints"]
+    ]
     head = [
         "joint",
         "rms Phi [V]",
-        f"median abs(delta1 Phi + Phi_dot), delta1 = {delta1:g}",
-        f"share above L = {L:g}",
+        f"median abs(delta1 Phi + Phi_dot), delta1 = {reaching['delta1']:g}",
+        f"share above L = {reaching['L']:g}",
         "max abs(sigma_2)",
         "sign changes of sigma_2",
     ]
     return md_table(head, rows, "lrrrrr")
 
 
-def ur5_summary(runs: dict[str, va.Result]) -> str:
-    chat = {n: _metric(runs, n, "chattering") for n in runs}
-    steady = {n: _metric(runs, n, "steady_rms_error") for n in runs}
-    u_max = max(float(np.max(_metric(runs, n, "max_abs_voltage"))) for n in runs)
+def ur5_summary(metrics: dict) -> str:
+    chat = _metric(metrics, "chattering")
+    steady = _metric(metrics, "steady_rms_error")
+    u_max = max(float(np.max(v)) for v in _metric(metrics, "max_abs_voltage").values())
     rows = [
         ["steady_rms_error DSMC / proposed", _range(steady["dsmc"] / steady["asmc"])],
         ["steady_rms_error SMC / proposed", _range(steady["smc"] / steady["asmc"])],
@@ -187,61 +263,43 @@ def ur5_summary(runs: dict[str, va.Result]) -> str:
     )
 
 
-def study(config: str, quick: bool) -> tuple[str, dict[str, va.Result], float]:
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "compare"
-        start = time.perf_counter()
-        table = run_compare(config, out, quick)
-        wall = time.perf_counter() - start
-        runs = {name: va.load_result(out / name) for name in ("asmc", "smc", "dsmc")}
-    return table, runs, wall
+def render(data: dict) -> dict[str, str]:
+    quick_args = data["quick_args"]
+    suffix = " " + " ".join(quick_args) if quick_args else ""
+    command = f"voltage-asmc compare configs/scara.yaml --no-plots{suffix}"
+    scara = data["scara"]
+    what = (
+        f"What `compare` prints (its title line dropped): three {scara['duration_s']:g} s "
+        f"runs, {scara['wall_s']:.0f} s wall including the start-up, with `--no-plots` (the "
+        "figures and the reports take longer)."
+    )
+    table = "\n".join(ln for ln in scara["printed"].splitlines() if not ln.startswith("#"))
+    ratios = "Ratios of the metrics of the three runs above, per joint."
+    log = "From the DSMC run's log (t >= 1 s): q_ddot and Phi_dot by central differences."
+
+    def closing(what: str) -> str:
+        return provenance(what, command, data, QUICK_NOTE)
+
+    fragments = {
+        "comparison_scara.md": f"{table.strip()}\n\n{closing(what)}",
+        "comparison_claims.md": f"{claims(scara)}\n{closing(ratios)}",
+        "comparison_dsmc.md": f"{dsmc_table(scara['dsmc_reaching'])}\n{closing(log)}",
+    }
+    for ur5 in data["ur5"]:
+        what = (
+            "Ratios of the metrics of `voltage-asmc compare configs/ur5.yaml --no-plots` "
+            f"({ur5['wall_s']:.0f} s wall)."
+        )
+        fragments["comparison_ur5.md"] = (
+            ur5_summary(ur5["metrics"])
+            + "\n"
+            + provenance(what, "voltage-asmc compare configs/ur5.yaml --no-plots", data)
+        )
+    return fragments
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    quick = args.quick
-    suffix = " " + " ".join(QUICK) if quick else ""
-    command = f"voltage-asmc compare configs/scara.yaml --no-plots{suffix}"
-    table, runs, wall = study("configs/scara.yaml", quick)
-    duration = runs["asmc"].config["simulation"]["duration"]
-    note = "3 s runs, steady window from 1 s, no UR5"
-    what = (
-        f"What `compare` prints (its title line dropped): three {duration:g} s runs, "
-        f"{wall:.0f} s wall including the start-up, with `--no-plots` (the figures and the "
-        "reports take longer)."
-    )
-    table = "\n".join(line for line in table.splitlines() if not line.startswith("#"))
-    write(
-        args.out,
-        "comparison_scara.md",
-        table.strip() + "\n\n" + provenance(what, command, quick, note),
-    )
-    what = "Ratios of the metrics of the three runs above, per joint."
-    write(
-        args.out,
-        "comparison_claims.md",
-        claims(runs) + "\n" + provenance(what, command, quick, note),
-    )
-    what = "From the DSMC run's log (t >= 1 s): q_ddot and Phi_dot by central differences."
-    write(
-        args.out,
-        "comparison_dsmc.md",
-        dsmc_reaching(runs["dsmc"]) + "\n" + provenance(what, command, quick, note),
-    )
-    if not quick:
-        _, ur5, wall = study("configs/ur5.yaml", quick)
-        what = (
-            "Ratios of the metrics of `voltage-asmc compare configs/ur5.yaml --no-plots` "
-            f"({wall:.0f} s wall)."
-        )
-        write(
-            args.out,
-            "comparison_ur5.md",
-            ur5_summary(ur5)
-            + "\n"
-            + provenance(what, "voltage-asmc compare configs/ur5.yaml --no-plots", quick),
-        )
-    return 0
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

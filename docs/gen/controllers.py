@@ -63,14 +63,22 @@ def gains(name: str) -> str:
     )
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+def fragments() -> dict[str, str]:
+    """{fragment name: text}: the summary and one gains table per controller (no run:
+    CI compares them with the committed fragments)."""
     missing = set(builtin(REGISTRY)) - set(ORDER)
     if missing:
         raise SystemExit(f"controllers.py: add {sorted(missing)} to ORDER and the page")
-    write(args.out, "controllers_summary.md", summary())
-    for name in ORDER:
-        write(args.out, f"controller_gains_{name}.md", gains(name))
+    return {
+        "controllers_summary.md": summary(),
+        **{f"controller_gains_{name}.md": gains(name) for name in ORDER},
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser(__doc__.splitlines()[0]).parse_args(argv)
+    for name, text in fragments().items():
+        write(args.out, name, text)
     return 0
 
 

@@ -11,11 +11,14 @@ mode at 14 Hz), ``stiction`` and ``hot-motor`` (R 30 % above R_20 all run). Writ
 
 from __future__ import annotations
 
+import math
 import sys
 import time
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, md_table, parser, per_joint, provenance, write
+from _common import ROOT, ensure_src_on_path, generator_main, md_table, per_joint, provenance
 
 ensure_src_on_path()
 
@@ -38,33 +41,69 @@ SCENARIOS = {
 }
 
 
-def effect_column(result: va.Result) -> str:
-    """max |theta - q| (elastic), or R(T)/R_20 at the end (hot), or '-'."""
+def values(x: Sequence[float]) -> list[float | None]:
+    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
+    return [None if math.isnan(v) else float(v) for v in x]
+
+
+def shown(x: Sequence[float | None], digits: int = 3) -> str:
+    return per_joint([math.nan if v is None else v for v in x], digits)
+
+
+def effect(result: va.Result) -> tuple[str, list[float | None]]:
+    """("deflection", max |theta - q|) (elastic), or ("resistance", R(T)/R_20 at the
+    end) (hot), or ("", [])."""
     if "theta" in result.signals:
-        return per_joint(np.abs(result["theta"] - result["q"]).max(axis=0))
+        return "deflection", values(np.abs(result["theta"] - result["q"]).max(axis=0))
     if "T" in result.signals:
-        rise = 1.0 + 0.00393 * (result["T"][-1] - 20.0)
-        return per_joint(rise, 4)
-    return "-"
+        return "resistance", values(1.0 + 0.00393 * (result["T"][-1] - 20.0))
+    return "", []
 
 
-def table(quick: bool) -> str:
+def measure(quick: bool, out: Path) -> dict:
+    """One record per scenario and controller, the scenarios' overrides, the wall [s]."""
+    start = time.perf_counter()
     extra = QUICK if quick else []
     rows = []
     for scenario, sets in SCENARIOS.items():
         runs = va.run_comparison(va.load_config(SCARA, overrides=sets + extra))
         for name, result in runs.items():
             met = result.metrics
+            kind, effects = effect(result)
             rows.append(
-                [
-                    scenario,
-                    name,
-                    per_joint(met["steady_rms_error"]),
-                    per_joint(met["disturbance_peak_error"]),
-                    per_joint(met["saturation_fraction"], 2),
-                    effect_column(result),
-                ]
+                {
+                    "scenario": scenario,
+                    "controller": name,
+                    "steady_rms_error": values(met["steady_rms_error"]),
+                    "disturbance_peak_error": values(met["disturbance_peak_error"]),
+                    "saturation_fraction": values(met["saturation_fraction"]),
+                    "effect": kind,
+                    "effect_values": effects,
+                }
             )
+    # a list, in the table's order (the data file sorts the keys of a dict)
+    scenarios = [{"name": k, "overrides": v} for k, v in SCENARIOS.items()]
+    return {"rows": rows, "scenarios": scenarios, "wall_s": time.perf_counter() - start}
+
+
+def effect_column(row: dict) -> str:
+    """max |theta - q| (elastic), or R(T)/R_20 at the end (hot), or '-'."""
+    digits = {"deflection": 3, "resistance": 4}.get(row["effect"])
+    return shown(row["effect_values"], digits) if digits else "-"
+
+
+def render(data: dict) -> dict[str, str]:
+    rows = [
+        [
+            r["scenario"],
+            r["controller"],
+            shown(r["steady_rms_error"]),
+            shown(r["disturbance_peak_error"]),
+            shown(r["saturation_fraction"], 2),
+            effect_column(r),
+        ]
+        for r in data["rows"]
+    ]
     head = [
         "scenario",
         "controller",
@@ -73,23 +112,22 @@ def table(quick: bool) -> str:
         "saturated share",
         "max abs(theta - q) / R(T_end)/R_20",
     ]
-    return md_table(head, rows) + (
+    text = md_table(head, rows) + (
         "\nJoint1 / joint2 / joint3; the steady window is t >= metrics.steady_after, outside "
         "the pulse's response; disturbance_peak_error is the largest abs(e) in that response. "
         "Overrides of each scenario as `--set` of `voltage-asmc compare configs/scara.yaml`: "
-        + "; ".join(f"{k}: `{' '.join(v) or '(none)'}`" for k, v in SCENARIOS.items())
+        + "; ".join(
+            f"{s['name']}: `{' '.join(s['overrides']) or '(none)'}`" for s in data["scenarios"]
+        )
         + ".\n"
     )
+    what = f"{len(rows)} runs of the SCARA, {data['wall_s']:.0f} s wall for the table."
+    cmd = "python docs/gen/drive.py"
+    return {"beyond_drive.md": text + "\n" + provenance(what, cmd, data, "3 s runs")}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    start = time.perf_counter()
-    text = table(args.quick)
-    what = f"12 runs of the SCARA, {time.perf_counter() - start:.0f} s wall for the table."
-    cmd = "python docs/gen/drive.py"
-    write(args.out, "beyond_drive.md", text + "\n" + provenance(what, cmd, args.quick, "3 s runs"))
-    return 0
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

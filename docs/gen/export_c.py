@@ -1,13 +1,14 @@
 """Tables of the page "Deploy to a drive": the C export against the Python controller.
 
-    python docs/gen/export_c.py [--quick] [--out DIR]
+    python docs/gen/export_c.py [--quick] [--render] [--out DIR]
 
 * ``export_agreement.md``: on the run of configs/scara.yaml (28 s) with each exportable
   controller, the double and the float export against the Python controller: open loop
   (the logged run replayed through the compiled step: the largest difference of the
   applied voltage U [V] and relative to max |U|) and closed loop
   (``simulate --controller-backend c``: the largest difference of q [rad, m]), with the
-  run's largest steady tracking error (``max_abs_error_steady``) for scale;
+  run's largest steady tracking error (``steady_max_error``: the steady window outside
+  the disturbance's response) for scale;
 * ``export_speed.md``: ``benchmarks/bench_export.py``: ns per ``vasmc_step`` (n = 3 and
   7), the share of a 1 kHz period, the object size, the ratio to the Python step.
 
@@ -23,7 +24,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, provenance, run_timed, write
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance, run_timed
 
 ensure_src_on_path()
 
@@ -35,6 +36,8 @@ from voltage_asmc.export.laws import exportable  # noqa: E402
 from voltage_asmc.sim import build  # noqa: E402
 
 BENCH = ROOT / "benchmarks" / "bench_export.py"
+CONFIG = ROOT / "configs" / "scara.yaml"
+QUICK = ["simulation.duration=3", "metrics.steady_after=1"]
 
 
 def replay(controller, setup, result) -> np.ndarray:
@@ -52,13 +55,14 @@ def replay(controller, setup, result) -> np.ndarray:
     return U
 
 
-def agreement(name: str, quick: bool) -> list[list[str]]:
-    """Rows (double, float) of one controller on the SCARA run."""
-    extra = ["simulation.duration=3", "metrics.steady_after=1"] if quick else []
-    setup = build(with_controller(va.load_config(ROOT / "configs" / "scara.yaml", extra), name))
+def agreement(name: str, quick: bool) -> list[dict]:
+    """Records (double, float) of one controller on the SCARA run: the largest open-loop
+    difference of U and max |U| of the run [V], the largest closed-loop difference of q
+    and the run's largest steady_max_error [rad, m]."""
+    setup = build(with_controller(va.load_config(CONFIG, QUICK if quick else []), name))
     python = va.simulate(setup)
     U, q = python.signals["U"], python.signals["q"]
-    tracking = float(np.max(python.metrics["max_abs_error_steady"]))
+    tracking = float(np.max(python.metrics["steady_max_error"]))
     rows = []
     for precision in ("double", "float"):
         c = c_controller(setup.controller, setup.motors.U_max, precision)
@@ -66,52 +70,78 @@ def agreement(name: str, quick: bool) -> list[list[str]]:
         loop = build(with_controller(setup.config, name))
         loop.controller = c
         dq = float(np.abs(va.simulate(loop).signals["q"] - q).max())
-        rows.append([f"`{name}`", precision, fmt(dU, 2), fmt(dU / np.abs(U).max(), 2),
-                     fmt(dq, 2), fmt(tracking, 2)])  # fmt: skip
+        rows.append({"controller": name, "precision": precision, "max_abs_dU": dU,
+                     "max_abs_U": float(np.abs(U).max()), "max_abs_dq": dq,
+                     "steady_max_error": tracking})  # fmt: skip
     return rows
 
 
-def speed_table(report: dict) -> str:
-    rows = []
-    for key, row in report["rows"].items():
-        robot, name = key.split("/")
+def agreement_table(rows: list[dict]) -> str:
+    cells = [[f"`{r['controller']}`", r["precision"], fmt(r["max_abs_dU"], 2),
+              fmt(r["max_abs_dU"] / r["max_abs_U"], 2), fmt(r["max_abs_dq"], 2),
+              fmt(r["steady_max_error"], 2)] for r in rows]  # fmt: skip
+    head = ["controller", "export", "open loop: max abs(dU) [V]", "relative to max abs(U)",
+            "closed loop: max abs(dq) [rad, m]",
+            "for scale: steady_max_error [rad, m]"]  # fmt: skip
+    return md_table(head, cells, "llrrrr")
+
+
+def speed_table(rows: list[dict]) -> str:
+    cells = []
+    for row in rows:
         d, f = row["double"], row["float"]
         static = d["size"]["data"] + d["size"]["bss"]
-        rows.append([robot, row["n"], f"`{name}`", fmt(d["ns_per_step"]), fmt(f["ns_per_step"]),
-                     fmt(d["ns_per_step"] / 1e4, 2), d["size"]["text"], f["size"]["text"],
-                     static, f"{row['python_over_c']:.0f}x"])  # fmt: skip
+        cells.append([row["robot"], row["n"], f"`{row['controller']}`", fmt(d["ns_per_step"]),
+                      fmt(f["ns_per_step"]), fmt(d["ns_per_step"] / 1e4, 2), d["size"]["text"],
+                      f["size"]["text"], static, f"{row['python_over_c']:.0f}x"])  # fmt: skip
     head = ["robot", "n", "controller", "ns/step double", "ns/step float",
             "% of 1 ms (double)", "text [B] double", "text [B] float", "data + bss [B]",
             "Python / C"]  # fmt: skip
-    return md_table(head, rows, "llrrrrrrrr")
+    return md_table(head, cells, "llrrrrrrrr")
+
+
+def measure(quick: bool, out: Path) -> dict:
+    """The agreement records of every exportable controller with their wall [s], and the
+    benchmark's figures (its rows as a list of records, in its order) with its wall [s]."""
+    start = time.perf_counter()
+    rows = [r for name in exportable() for r in agreement(name, quick)]
+    agreement_wall = time.perf_counter() - start
+    duration = va.load_config(CONFIG, QUICK if quick else []).simulation.duration
+    with tempfile.TemporaryDirectory() as tmp:
+        out_json = Path(tmp) / "bench.json"
+        cmd = [sys.executable, str(BENCH), "--json", str(out_json), *(["--quick"] if quick else [])]
+        _, bench_wall = run_timed(cmd)
+        report = json.loads(out_json.read_text())
+    speed = []
+    for key, row in report["rows"].items():
+        robot, name = key.split("/")
+        speed.append({"robot": robot, "controller": name, **row})
+    bench = {k: report[k] for k in ("repeats", "passes", "duration_s", "cc")}
+    return {
+        "agreement": {"duration_s": duration, "rows": rows, "wall_s": agreement_wall},
+        "speed": {**bench, "rows": speed, "wall_s": bench_wall},
+    }
+
+
+def render(data: dict) -> dict[str, str]:
+    agree = data["agreement"]
+    what = (f"The run of configs/scara.yaml ({agree['duration_s']:g} s) per controller,"
+            f" Python and C, {agree['wall_s']:.0f} s wall.")  # fmt: skip
+    cmd = "voltage-asmc simulate configs/scara.yaml --controller-backend c"
+    agreement_md = agreement_table(agree["rows"]) + "\n" + provenance(what, cmd, data, "3 s runs")
+    speed = data["speed"]
+    what = (f"{speed['repeats']} repeats of {speed['passes']} replays of a "
+            f"{speed['duration_s']:g} s logged run per export, compiled with "
+            f"{Path(speed['cc']).name} -O2, {speed['wall_s']:.0f} s wall.")  # fmt: skip
+    note = provenance(what, "python benchmarks/bench_export.py", data, "a 0.5 s run")
+    return {
+        "export_agreement.md": agreement_md,
+        "export_speed.md": speed_table(speed["rows"]) + "\n" + note,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    start = time.perf_counter()
-    rows = [r for name in exportable() for r in agreement(name, args.quick)]
-    wall = time.perf_counter() - start
-    head = ["controller", "export", "open loop: max abs(dU) [V]", "relative to max abs(U)",
-            "closed loop: max abs(dq) [rad, m]",
-            "for scale: max abs(e) steady [rad, m]"]  # fmt: skip
-    what = (f"The run of configs/scara.yaml ({'3' if args.quick else '28'} s) per controller,"
-            f" Python and C, {wall:.0f} s wall.")  # fmt: skip
-    cmd = "voltage-asmc simulate configs/scara.yaml --controller-backend c"
-    text = md_table(head, rows, "llrrrr") + "\n" + provenance(what, cmd, args.quick, "3 s runs")
-    write(args.out, "export_agreement.md", text)
-
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "bench.json"
-        cmd = [sys.executable, str(BENCH), "--json", str(out), *(["--quick"] if args.quick else [])]
-        _, wall = run_timed(cmd)
-        report = json.loads(out.read_text())
-    what = (f"{report['repeats']} repeats of {report['passes']} replays of a "
-            f"{report['duration_s']:g} s logged run per export, compiled with "
-            f"{Path(report['cc']).name} -O2, {wall:.0f} s wall.")  # fmt: skip
-    note = provenance(what, "python benchmarks/bench_export.py", args.quick, "a 0.5 s run")
-    text = speed_table(report) + "\n" + note
-    write(args.out, "export_speed.md", text)
-    return 0
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Table of the page "Performance", from ``benchmarks/bench_simulate.py``.
 
-    python docs/gen/performance.py [--quick] [--out DIR]
+    python docs/gen/performance.py [--quick] [--render] [--out DIR]
 
 Runs ``python benchmarks/bench_simulate.py --json FILE`` (``--quick`` is passed on: 1 s
 runs, 2 repeats, a 20 s long run) and writes its figures as ``performance.md``.
@@ -13,10 +13,26 @@ import sys
 import tempfile
 from pathlib import Path
 
-from _common import ROOT, fmt, md_table, parser, provenance, run_timed, write
+from _common import ROOT, fmt, generator_main, md_table, provenance, run_timed
 
 BENCH = ROOT / "benchmarks" / "bench_simulate.py"
 QUICK_NOTE = "1 s runs, 2 repeats, a 20 s long run"
+#: the benchmark's figures of each config that the table shows
+FIGURES = (
+    "joints",
+    "repeats",
+    "duration_s",
+    "step_s",
+    "run_s_per_sim_s",
+    "real_time_factor",
+    "us_per_step",
+    "floor_wall_s",
+    "floor_us_per_call",
+    "run_over_floor",
+    "alternative_wall_s",
+    "alternative_over_run",
+    "alternative_max_abs_q_diff",
+)
 
 
 def run_bench(quick: bool) -> tuple[dict, float]:
@@ -27,28 +43,49 @@ def run_bench(quick: bool) -> tuple[dict, float]:
         return json.loads(out.read_text()), wall
 
 
-def long_seconds(row: dict) -> str:
-    """Duration of the long-run memory figures, from their keys ('600s_log_every_10')."""
-    keys = [k for k in row["memory"] if "log_every" in k]
-    return keys[0].split("s_", 1)[0] if keys else "long"
+def memory_runs(memory: dict) -> dict[str, list[dict]]:
+    """The benchmark's memory figures ({"28s": ..., "600s_log_every_10": ...}) as lists of
+    records: ``default`` (the runs of T and 10 T, as the benchmark ran them) and ``long``
+    (the long run, by log_every)."""
+    default, long = [], []
+    for key, fig in memory.items():
+        seconds, _, every = key.partition("s_log_every_")
+        record = {
+            "duration_s": float(seconds.removesuffix("s")),
+            "peak_rss_mib": fig["peak_rss_mib"],
+        }
+        if every:
+            long.append({**record, "log_every": int(every)})
+        else:
+            default.append(record)
+    return {"default": default, "long": sorted(long, key=lambda r: r["log_every"])}
 
 
-def table(report: dict) -> str:
-    rows = report["configs"]
-    names = list(rows)
+def measure(quick: bool, out: Path) -> dict:
+    """The benchmark: per config (in its order) the figures of FIGURES and the memory
+    runs; the wall of the whole benchmark [s]."""
+    report, wall = run_bench(quick)
+    configs = [
+        {"name": name, **{k: row[k] for k in FIGURES}, "memory": memory_runs(row["memory"])}
+        for name, row in report["configs"].items()
+    ]
+    return {"configs": configs, "wall_s": wall}
 
+
+def table(configs: list[dict]) -> str:
     def line(label, make):
-        return [label, *(make(rows[n]) for n in names)]
+        return [label, *(make(r) for r in configs)]
 
-    def memory(row, key):
-        return fmt(row["memory"][key]["peak_rss_mib"])
+    def memory(runs):
+        return " / ".join(fmt(r["peak_rss_mib"]) for r in runs)
 
     def long_run(row):
-        keys = sorted(k for k in row["memory"] if "log_every" in k)
-        return " / ".join(memory(row, k) for k in keys) if keys else "-"
+        return memory(row["memory"]["long"]) if row["memory"]["long"] else "-"
 
-    first = rows[names[0]]
+    first = configs[0]
     T = first["duration_s"]
+    longs = first["memory"]["long"]
+    long_seconds = f"{longs[0]['duration_s']:g}" if longs else "long"
     body = [
         line(
             "simulated [s] (RK4 step [ms])",
@@ -73,26 +110,30 @@ def table(report: dict) -> str:
         ),
         line(
             f"peak RSS of `simulate --no-plots --no-html`, {T:g} s / {10 * T:g} s [MiB]",
-            lambda r: " / ".join(memory(r, k) for k in list(r["memory"])[:2]),
+            lambda r: memory(r["memory"]["default"][:2]),
         ),
-        line(f"{long_seconds(first)} s run, log_every 1 / 10 [MiB]", long_run),
+        line(f"{long_seconds} s run, log_every 1 / 10 [MiB]", long_run),
     ]
-    head = ["figure (median of the repeats)", *(f"{n} ({rows[n]['joints']} joints)" for n in names)]
+    head = [
+        "figure (median of the repeats)",
+        *(f"{r['name']} ({r['joints']} joints)" for r in configs),
+    ]
     return md_table(head, body)
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    report, wall = run_bench(args.quick)
-    repeats = next(iter(report["configs"].values()))["repeats"]
+def render(data: dict) -> dict[str, str]:
+    repeats = data["configs"][0]["repeats"]
     what = (
         f"`benchmarks/bench_simulate.py`: medians of {repeats} interleaved runs per config, "
-        f"{wall / 60:.0f} min wall in all."
+        f"{data['wall_s'] / 60:.0f} min wall in all."
     )
     cmd = "PYTHONPATH=src python benchmarks/bench_simulate.py --json bench.json"
-    text = table(report) + "\n" + provenance(what, cmd, args.quick, QUICK_NOTE)
-    write(args.out, "performance.md", text)
-    return 0
+    text = table(data["configs"]) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    return {"performance.md": text}
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -7,18 +7,23 @@ scale), configs/scara-ptp.yaml (a quintic pick-and-place cycle) and
 configs/ur5-circle.yaml (the UR5's tool on a circle, resolved by IK), the
 same runs as ``voltage-asmc simulate <config>``, and writes ``references.md``: the
 feasibility check (the highest back-EMF K_hat |q_d_dot| against U_max), the joint
-tracking errors and, for the circle, the tool's distance from the path asked for.
+tracking errors (the RMS over the run, and ``steady_max_error``: the max abs(e) in the
+steady window outside the disturbance's response) and, for the circle, the tool's
+distance from the path asked for.
 
 ``--quick`` shortens each run to 3 s.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, per_joint, provenance, write
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, per_joint, provenance
 
 ensure_src_on_path()
 
@@ -28,7 +33,17 @@ CONFIGS = ["scara.yaml", "scara-ptp.yaml", "ur5-circle.yaml"]
 QUICK = ["simulation.duration=3", "metrics.steady_after=1"]
 
 
-def row(name: str, quick: bool) -> list[str]:
+def values(x: Sequence[float]) -> list[float | None]:
+    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
+    return [None if math.isnan(v) else float(v) for v in x]
+
+
+def shown(x: Sequence[float | None], digits: int = 3) -> str:
+    return per_joint([math.nan if v is None else v for v in x], digits)
+
+
+def run(name: str, quick: bool) -> dict:
+    """One config's run: the feasibility check's worst joint, the errors, the walls."""
     cfg = va.load_config(ROOT / "configs" / name, QUICK if quick else [])
     start = time.perf_counter()
     setup = va.build(cfg)
@@ -37,44 +52,64 @@ def row(name: str, quick: bool) -> list[str]:
     worst = int(np.argmax(emf.details["ratio"]))
     result = va.simulate(setup)
     m = result.metrics
+    task = "task_frame" in m
+    return {
+        "config": name,
+        "type": cfg.trajectory.type,
+        "peak_back_emf_V": float(emf.details["peak_back_emf_V"][worst]),
+        "U_max_V": float(emf.details["U_max_V"][worst]),
+        "worst_joint": emf.details["joints"][worst],
+        "rms_error": values(m["rms_error"]),
+        "steady_max_error": values(m["steady_max_error"]),
+        "task_frame": m["task_frame"] if task else "",
+        "task_error_rms_m": float(m["task_error_rms_m"]) if task else None,
+        "task_error_max_m": float(m["task_error_max_m"]) if task else None,
+        "build_wall_s": built,
+        "run_wall_s": float(m["wall_time_s"]),
+    }
+
+
+def measure(quick: bool, out: Path) -> dict:
+    """One record per config (:func:`run`), and the wall of all of them [s]."""
+    start = time.perf_counter()
+    runs = [run(name, quick) for name in CONFIGS]
+    return {"runs": runs, "wall_s": time.perf_counter() - start}
+
+
+def row(r: dict) -> list[str]:
     task = "-"
-    if "task_frame" in m:
-        task = (f"{m['task_frame']}: {fmt(1e3 * m['task_error_rms_m'])} / "
-                f"{fmt(1e3 * m['task_error_max_m'])}")  # fmt: skip
+    if r["task_frame"]:
+        task = (f"{r['task_frame']}: {fmt(1e3 * r['task_error_rms_m'])} / "
+                f"{fmt(1e3 * r['task_error_max_m'])}")  # fmt: skip
     return [
-        f"`configs/{name}`",
-        cfg.trajectory.type,
-        f"{fmt(emf.details['peak_back_emf_V'][worst])} V of {fmt(emf.details['U_max_V'][worst])} V"
-        f" ({emf.details['joints'][worst]})",
-        per_joint(m["rms_error"]),
-        per_joint(m["max_abs_error_steady"]),
+        f"`configs/{r['config']}`",
+        r["type"],
+        f"{fmt(r['peak_back_emf_V'])} V of {fmt(r['U_max_V'])} V ({r['worst_joint']})",
+        shown(r["rms_error"]),
+        shown(r["steady_max_error"]),
         task,
-        f"{built:.1f} / {m['wall_time_s']:.1f}",
+        f"{r['build_wall_s']:.1f} / {r['run_wall_s']:.1f}",
     ]
 
 
-def table(quick: bool) -> str:
+def render(data: dict) -> dict[str, str]:
     head = [
         "config",
         "type",
         "highest back-EMF K̂ q̇_d (feasibility)",
         "RMS error [rad, m]",
-        "max steady error [rad, m]",
+        "max steady error, t ≥ 5 s outside the disturbance [rad, m]",
         "tool from the path, RMS / max [mm]",
         "build / run wall [s]",
     ]
-    return md_table(head, [row(name, quick) for name in CONFIGS], "llrrrrr")
+    text = md_table(head, [row(r) for r in data["runs"]], "llrrrrr")
+    what = f"`voltage-asmc simulate` of each config; {data['wall_s']:.0f} s wall."
+    cmd = "python docs/gen/references.py"
+    return {"references.md": text + "\n" + provenance(what, cmd, data, "3 s runs")}
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = parser(__doc__.splitlines()[0])
-    args = ap.parse_args(argv)
-    start = time.perf_counter()
-    text = table(args.quick)
-    what = f"`voltage-asmc simulate` of each config; {time.perf_counter() - start:.0f} s wall."
-    cmd = "python docs/gen/references.py"
-    write(args.out, "references.md", text + "\n" + provenance(what, cmd, args.quick, "3 s runs"))
-    return 0
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

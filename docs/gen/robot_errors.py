@@ -1,12 +1,14 @@
 """The "typical errors" of the page "Your own robot", from real runs of the command line.
 
-    python docs/gen/robot_errors.py [--out DIR]
+    python docs/gen/robot_errors.py [--quick] [--render] [--out DIR]
 
 Builds a small project in a temporary folder (``myarm/``: a copy of urdf/scara.urdf as
 ``robot/arm.urdf`` and one config per mistake), runs ``voltage-asmc validate`` (or
 ``simulate``) on each config and writes ``robot_errors.md``: the config, the message
 exactly as printed (the temporary folder shown as ``/home/me``) with the exit code, and
-the fix. Nothing here is shortened for the tests, so there is no ``--quick``.
+the fix. The data holds each case's config, command, message and exit code; the titles
+and fixes are the wording of :data:`CASES`. Nothing here is shortened for the tests:
+``--quick`` runs the same cases, and the fragment is the same.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
-from _common import GENERATED, ROOT, hardware_class, versions, write
+from _common import ROOT, generator_main, provenance
 
 SHOWN_HOME = "/home/me"
 MAX_MESSAGE = 400  # characters; longer messages (lists of every robot) are cut with [...]
@@ -140,42 +142,56 @@ def run_case(case: Case, project: Path, index: int) -> tuple[str, int]:
     return message, done.returncode
 
 
-def render(results: list[tuple[Case, str, int]]) -> str:
-    out = []
-    for i, (case, message, code) in enumerate(results, 1):
-        shown = f"voltage-asmc {case.command} case{i}.yaml"
-        wrapped = "\n".join(textwrap.wrap(message, 100, break_on_hyphens=False))
-        out.append(f"### {case.title}\n")
-        out.append(f'```yaml title="case{i}.yaml"\n{case.config.rstrip()}\n```\n')
-        out.append(f"```text\n$ {shown}\n{wrapped}\n$ echo $?\n{code}\n```\n")
-        out.append(f"**Fix.** {case.fix}\n")
-    out.append(
-        f"*Every message above was printed by the command shown, run in a folder `myarm/` "
-        f"that holds `robot/arm.urdf` (a copy of the shipped SCARA URDF); messages longer "
-        f"than {MAX_MESSAGE} characters are cut at [...]. Reproduce with "
-        f"`python docs/gen/robot_errors.py`. Run on a {hardware_class()} ({versions()}).*\n"
-    )
-    return "\n".join(out)
-
-
-def main(argv: list[str] | None = None) -> int:
-    import argparse
-
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=Path, default=GENERATED)
-    args = ap.parse_args(argv)
+def measure(quick: bool, out: Path) -> dict:
+    """Run every case (``quick`` changes nothing); per case the config and command run,
+    the message as shown and the exit code, and the length messages are cut at."""
     urdf = (ROOT / "urdf" / "scara.urdf").read_text()
+    cases = []
     with tempfile.TemporaryDirectory() as tmp:
         project = Path(tmp) / "myarm"
         (project / "robot").mkdir(parents=True)
         shutil.copy(ROOT / "urdf" / "scara.urdf", project / "robot" / "arm.urdf")
         (project / "robot" / "mesh.urdf").write_text(_mesh_urdf(urdf))
-        results = []
         for i, case in enumerate(CASES, 1):
             message, code = run_case(case, project, i)
-            results.append((case, message, code))
-    write(args.out, "robot_errors.md", render(results))
-    return 0
+            cases.append(
+                {
+                    "config": case.config,
+                    "command": case.command,
+                    "message": message,
+                    "exit_code": code,
+                }
+            )
+    return {"cases": cases, "max_message": MAX_MESSAGE}
+
+
+def render(data: dict) -> dict[str, str]:
+    stored = data["cases"]
+    if [(c["config"], c["command"]) for c in stored] != [(c.config, c.command) for c in CASES]:
+        raise SystemExit(
+            "the stored data is of other cases than CASES: run python docs/gen/robot_errors.py"
+        )
+    out = []
+    for i, (case, run) in enumerate(zip(CASES, stored, strict=True), 1):
+        shown = f"voltage-asmc {run['command']} case{i}.yaml"
+        wrapped = "\n".join(textwrap.wrap(run["message"], 100, break_on_hyphens=False))
+        out.append(f"### {case.title}\n")
+        out.append(f'```yaml title="case{i}.yaml"\n{run["config"].rstrip()}\n```\n')
+        out.append(f"```text\n$ {shown}\n{wrapped}\n$ echo $?\n{run['exit_code']}\n```\n")
+        out.append(f"**Fix.** {case.fix}\n")
+    what = (
+        "Every message above was printed by the command shown, run in a folder `myarm/` "
+        "that holds `robot/arm.urdf` (a copy of the shipped SCARA URDF); messages longer "
+        f"than {data['max_message']} characters are cut at [...]."
+    )
+    # nothing is shortened in quick mode: the fragment is that of the full run
+    full = {**data, "quick": False}
+    out.append(provenance(what, "python docs/gen/robot_errors.py", full, verb="Run"))
+    return {"robot_errors.md": "\n".join(out)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Table and figure of the sample period Ts on the page "Comparison with the baselines".
 
-    python docs/gen/sampling.py [--quick] [--out DIR]
+    python docs/gen/sampling.py [--quick] [--out DIR] [--sweep DIR]
 
 Runs ``voltage-asmc sweep configs/sweep-sampling.yaml`` (the proposed controller and the
 SMC of eq. (32) at Ts = 0.1, 0.2, 0.5, 1 and 2 ms, RK4 step 0.1 ms) through the command
@@ -21,7 +21,9 @@ instead of running it again.
 
 from __future__ import annotations
 
+import argparse
 import csv
+import functools
 import subprocess
 import sys
 import tempfile
@@ -34,11 +36,10 @@ from _common import (
     ROOT,
     ensure_src_on_path,
     fmt,
+    generator_main,
     md_table,
-    parser,
     per_joint,
     provenance,
-    write,
 )
 
 ensure_src_on_path()
@@ -102,6 +103,17 @@ def band(rms: np.ndarray, a: np.ndarray, Ts: float, gamma=GAMMA) -> np.ndarray:
     return rms * a * LAMBDA / (gamma * Ts)
 
 
+def by_ts(sweep: list[dict]) -> dict[float, dict[str, dict[str, np.ndarray]]]:
+    """The stored records of the sweep as :func:`per_ts` gives them."""
+    return {
+        r["Ts"]: {
+            name: {key: np.asarray(values) for key, values in metrics.items()}
+            for name, metrics in r["controllers"].items()
+        }
+        for r in sweep
+    }
+
+
 def ratios_table(data: dict, a: np.ndarray) -> str:
     rows = []
     for Ts, runs in data.items():
@@ -129,22 +141,34 @@ CAUSES = [
 ]
 
 
-def cause_table(quick: bool) -> tuple[str, float]:
+def cause_runs(quick: bool) -> tuple[list[dict], float]:
     """The SMC at Ts = 1 ms, RK4 step 0.1 ms as in the sweep (R/L x step = 1.26 with L/10,
-    inside RK4's stable range), one plant figure or gain changed at a time."""
+    inside RK4's stable range), one plant figure or gain changed at a time: per run its
+    label, a, Gamma and steady_rms_error per joint; the wall time [s]."""
     rows, start = [], time.perf_counter()
-    base = None
     for label, sets in CAUSES:
         overrides = ["controller={type: smc}", "simulation.step=0.0001", *sets]
         setup = build(va.load_config(SCARA, overrides + (QUICK if quick else [])))
         a, gamma = joint_plants(setup).a, setup.controller.gamma
-        rms = np.asarray(va.simulate(setup).metrics["steady_rms_error"])
+        rms = va.simulate(setup).metrics["steady_rms_error"]
+        rows.append({"label": label, "a": [float(v) for v in a],
+                     "gamma": [float(v) for v in np.broadcast_to(gamma, np.shape(a))],
+                     "steady_rms_error": [float(v) for v in rms]})  # fmt: skip
+    return rows, time.perf_counter() - start
+
+
+def cause_table(causes: list[dict]) -> str:
+    rows = []
+    base = None
+    for run in causes:
+        a, gamma = np.asarray(run["a"]), np.asarray(run["gamma"])
+        rms = np.asarray(run["steady_rms_error"])
         base = rms if base is None else base
-        rows.append([label, per_joint(a), per_joint(rms), per_joint(rms / base, 2),
+        rows.append([run["label"], per_joint(a), per_joint(rms), per_joint(rms / base, 2),
                      per_joint(band(rms, a, 1e-3, gamma), 2)])  # fmt: skip
     head = ["SMC at Ts = 1 ms", "a [V s^2/rad, V s^2/m]", "steady_rms_error",
             "against the paper's SMC", "rms(e) a lambda / (Gamma Ts)"]  # fmt: skip
-    return md_table(head, rows), time.perf_counter() - start
+    return md_table(head, rows)
 
 
 def figure(data: dict, path: Path) -> None:
@@ -174,16 +198,12 @@ def figure(data: dict, path: Path) -> None:
     plt.close(fig)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = parser(__doc__.splitlines()[0])
-    ap.add_argument(
-        "--sweep", type=Path, help="read DIR/sweep.csv of that sweep instead of running it"
-    )
-    args = ap.parse_args(argv)
-    quick = args.quick
+def measure(quick: bool, out: Path, sweep: Path | None = None) -> dict:
+    """The sweep (or the sweep.csv in ``sweep``) per Ts and controller, the figure from
+    it, a at q0, and the four runs of the SMC."""
     start = time.perf_counter()
-    if args.sweep is not None:  # a finished `voltage-asmc sweep configs/sweep-sampling.yaml`
-        with open(args.sweep / "sweep.csv", newline="") as f:
+    if sweep is not None:  # a finished `voltage-asmc sweep configs/sweep-sampling.yaml`
+        with open(sweep / "sweep.csv", newline="") as f:
             rows = list(csv.DictReader(f))
         wall = sum(float(r["wall_time_s"]) for r in rows)
     else:
@@ -191,19 +211,50 @@ def main(argv: list[str] | None = None) -> int:
             rows = run_sweep(Path(tmp) / "sweep", quick)
         wall = time.perf_counter() - start
     data = per_ts(rows)
+    figure(data, figure_path(out, "sampling.png"))
+    records = [
+        {
+            "Ts": Ts,
+            "controllers": {
+                name: {key: [float(v) for v in values] for key, values in metrics.items()}
+                for name, metrics in runs.items()
+            },
+        }
+        for Ts, runs in data.items()
+    ]
     a = joint_plants(build(va.load_config(SCARA))).a
-    what = (f"From `sweep.csv` of 10 runs ({wall:.0f} s of run time); ratios per joint, range over "
-            f"joints; a = {per_joint(a)} V s^2/rad from the plant at q0.")  # fmt: skip
-    suffix = " " + " ".join(f"--set {o}" for o in QUICK) if quick else ""
-    write(args.out, "sampling_ratios.md", ratios_table(data, a) + "\n"
-          + provenance(what, f"voltage-asmc sweep {SWEEP}{suffix}", quick, QUICK_NOTE))  # fmt: skip
-    figure(data, figure_path(args.out, "sampling.png"))
-    table, wall = cause_table(quick)
-    what = f"4 runs of the SMC ({wall:.0f} s wall)."
+    causes, causes_wall = cause_runs(quick)
+    return {
+        "sweep": records,
+        "sweep_runs": len(rows),
+        "sweep_wall_s": wall,
+        "a": [float(v) for v in a],
+        "causes": causes,
+        "causes_wall_s": causes_wall,
+    }
+
+
+def render(data: dict) -> dict[str, str]:
+    a = np.asarray(data["a"])
+    what = (f"From `sweep.csv` of {data['sweep_runs']} runs ({data['sweep_wall_s']:.0f} s of "
+            f"run time); ratios per joint, range over joints; a = {per_joint(a)} V s^2/rad "
+            "from the plant at q0.")  # fmt: skip
+    suffix = " " + " ".join(f"--set {o}" for o in QUICK) if data["quick"] else ""
+    cmd = f"voltage-asmc sweep {SWEEP}{suffix}"
+    ratios = ratios_table(by_ts(data["sweep"]), a) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    what = f"{len(data['causes'])} runs of the SMC ({data['causes_wall_s']:.0f} s wall)."
     cmd = 'voltage-asmc simulate configs/scara.yaml --set "controller={type: smc}" ' \
           "--set simulation.step=0.0001 --set motors.L=0.0001"  # fmt: skip
-    write(args.out, "sampling_cause.md", table + "\n" + provenance(what, cmd, quick, QUICK_NOTE))
-    return 0
+    cause = cause_table(data["causes"]) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    return {"sampling_ratios.md": ratios, "sampling_cause.md": cause}
+
+
+def main(argv: list[str] | None = None) -> int:
+    # --sweep is this generator's own option; generator_main takes the others
+    ap = argparse.ArgumentParser(add_help=False)
+    ap.add_argument("--sweep", type=Path)
+    args, rest = ap.parse_known_args(argv)
+    return generator_main(__doc__, functools.partial(measure, sweep=args.sweep), render, rest)
 
 
 if __name__ == "__main__":

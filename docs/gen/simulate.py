@@ -14,7 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from _common import parser, provenance, run_timed, write
+from _common import generator_main, provenance, run_timed
 
 
 def size(n: int) -> str:
@@ -24,33 +24,43 @@ def size(n: int) -> str:
     return f"{n} B"
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    extra = ["--set", "simulation.duration=3"] if args.quick else []
+def measure(quick: bool, out: Path) -> dict:
+    """Run the command; what it printed, the files it wrote {path: bytes}, its wall [s]."""
+    extra = ["--set", "simulation.duration=3"] if quick else []
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "scara"
+        folder = Path(tmp) / "scara"
         cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", "configs/scara.yaml"]
-        cmd += ["--out", str(out), *extra]
+        cmd += ["--out", str(folder), *extra]
         stdout, wall = run_timed(cmd, {"COLUMNS": "100"})
-        printed = stdout.replace(str(out), "/home/me/voltage-asmc/results/scara")
-        files = sorted(p for p in out.rglob("*") if p.is_file())
-        if not args.quick:
-            picture = args.out.parent / "scara_errors.png"
-            picture.write_bytes((out / "figures" / "errors.png").read_bytes())
-        listing = "\n".join(
-            f"{str(p.relative_to(out)):32s} {size(p.stat().st_size)}" for p in files
-        )
-    shown = "voltage-asmc simulate configs/scara.yaml" + (" " + " ".join(extra) if extra else "")
+        printed = stdout.replace(str(folder), "/home/me/voltage-asmc/results/scara")
+        files = {
+            p.relative_to(folder).as_posix(): p.stat().st_size
+            for p in sorted(folder.rglob("*"))
+            if p.is_file()
+        }
+        if not quick:
+            picture = out.parent / "scara_errors.png"
+            picture.write_bytes((folder / "figures" / "errors.png").read_bytes())
+    return {"extra": extra, "printed": printed, "files": files, "wall_s": wall}
+
+
+def render(data: dict) -> dict[str, str]:
+    shown = "voltage-asmc simulate configs/scara.yaml"
+    shown += (" " + " ".join(data["extra"])) if data["extra"] else ""
+    listing = "\n".join(f"{path:32s} {size(n)}" for path, n in data["files"].items())
     text = (
-        f"```text\n$ {shown}\n{printed.rstrip()}\n```\n\n"
+        f"```text\n$ {shown}\n{data['printed'].rstrip()}\n```\n\n"
         f"The result folder `results/scara/`:\n\n```text\n{listing}\n```\n\n"
     )
     what = (
-        f"The output of the command, {wall:.0f} s wall (the wall time in the table's title "
-        "is the simulation loop alone)."
+        f"The output of the command, {data['wall_s']:.0f} s wall (the wall time in the "
+        "table's title is the simulation loop alone)."
     )
-    write(args.out, "simulate_output.md", text + provenance(what, shown, args.quick, "3 s run"))
-    return 0
+    return {"simulate_output.md": text + provenance(what, shown, data, "3 s run")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,10 @@ from __future__ import annotations
 import math
 import sys
 import time
+from pathlib import Path
 
-from _common import ROOT, ensure_src_on_path, fmt, md_table, parser, provenance, write
+import numpy as np
+from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance
 
 ensure_src_on_path()
 
@@ -34,41 +36,42 @@ CASES = [
     ("link masses x 20", ["plant.mass_scale=20"]),
     ("link masses x 20, lambda = 2", ["plant.mass_scale=20", "controller.lambda=2"]),
 ]
+BASELINES = ["vcs", "tde", "ladrc", "fat", "ctc"]
 
 
-def table(quick: bool) -> tuple[str, float, float]:
-    """The rows, the wall time [s] and g = theta max|Psi|^2 + vartheta [V/rad]."""
-    rows, start, g = [], time.perf_counter(), 0.0
+def finite(x: float) -> float | None:
+    """``x``, or None for an infinite figure (no bound, no decay)."""
+    return float(x) if math.isfinite(x) else None
+
+
+def cases(quick: bool) -> tuple[list[dict], float]:
+    """Per case its label and, per joint, the check's figures (a, lambda, c, k,
+    g = theta max|Psi|^2 + vartheta [V/rad], the two sides, lambda_max) and the run's
+    steady_max_error and saturated share; the wall time [s]."""
+    out, start = [], time.perf_counter()
     for label, sets in CASES:
         setup = build(va.load_config(SCARA, sets + (QUICK if quick else [])))
         checks = [c for c in setup.checks if c.kind == "stability"]
         metrics = va.simulate(setup).metrics
+        joints = []
         for j, check in enumerate(checks):
             d = check.details
-            g = d["g"]
-            rows.append([
-                label if j == 0 else "", d["joint"], fmt(d["a"]), fmt(d["a"] * d["lambda"]),
-                fmt(d["c"] + d["lambda"] + d["k"]), fmt(d["lhs"]), fmt(d["rhs"]),
-                "passed" if check.passed else "**failed**",
-                fmt(d["lambda_max"]) if math.isfinite(d["lambda_max"]) else "none",
-                fmt(metrics["steady_max_error"][j]),
-                f"{100 * metrics['saturation_fraction'][j]:.0f} %",
-            ])  # fmt: skip
-    head = ["case", "joint", "a [V s^2/rad]", "a lambda", "c + lambda + k",
-            "(c + lambda + k)(k lambda + g)", "a g lambda", "check", "lambda_max",
-            "steady_max_error [rad, m]", "saturated"]  # fmt: skip
-    return md_table(head, rows, "llrrrrrlrrr"), time.perf_counter() - start, g
+            joints.append({
+                "joint": d["joint"], "passed": check.passed,
+                **{k: float(d[k]) for k in ("a", "lambda", "c", "k", "g", "lhs", "rhs")},
+                "lambda_max": finite(d["lambda_max"]),
+                "steady_max_error": float(metrics["steady_max_error"][j]),
+                "saturation_fraction": float(metrics["saturation_fraction"][j]),
+            })  # fmt: skip
+        out.append({"label": label, "joints": joints})
+    return out, time.perf_counter() - start
 
 
-BASELINES = ["vcs", "tde", "ladrc", "fat", "ctc"]
-
-
-def baselines(quick: bool) -> tuple[str, float]:
+def baselines(quick: bool) -> tuple[list[dict], float]:
     """Each baseline's check per joint, and its run: the std of the voltage's steps over
-    the last second (a ringing loop swings from sample to sample) and the saturated share."""
-    import numpy as np
-
-    rows, start = [], time.perf_counter()
+    the last second (a ringing loop swings from sample to sample) and the saturated share;
+    the wall time [s]."""
+    out, start = [], time.perf_counter()
     duration = 3.0 if quick else 6.0
     for name in BASELINES:
         sets = [f"controller={{type: {name}}}", f"simulation.duration={duration:g}",
@@ -77,37 +80,86 @@ def baselines(quick: bool) -> tuple[str, float]:
         result = va.simulate(setup)
         late = result.t > duration - 1.0
         swing = np.std(np.diff(result["U"][late], axis=0), axis=0)
+        joints = []
         for j, check in enumerate(c for c in setup.checks if c.kind == "stability"):
             d = check.details
-            tau = d["slowest_time_constant"]
-            remedy = check.summary.split("; ")[-1] if not check.passed else ""
+            joints.append({
+                "joint": d["joint"], "passed": check.passed, "summary": check.summary,
+                "spectral_radius": float(d["spectral_radius"]),
+                "slowest_time_constant": finite(d["slowest_time_constant"]),
+                "swing": float(swing[j]),
+                "saturation_fraction": float(result.metrics["saturation_fraction"][j]),
+            })  # fmt: skip
+        out.append({"controller": name, "duration": duration, "joints": joints})
+    return out, time.perf_counter() - start
+
+
+def measure(quick: bool, out: Path) -> dict:
+    """The three cases of the proposed controller and the five baselines."""
+    checked, check_wall = cases(quick)
+    others, baselines_wall = baselines(quick)
+    return {
+        "cases": checked,
+        "cases_wall_s": check_wall,
+        "baselines": others,
+        "baselines_wall_s": baselines_wall,
+    }
+
+
+def check_table(cases: list[dict]) -> str:
+    rows = []
+    for case in cases:
+        for j, d in enumerate(case["joints"]):
+            lambda_max = d["lambda_max"]
             rows.append([
-                f"`{name}`" if j == 0 else "", d["joint"], f"{d['spectral_radius']:.5f}",
-                fmt(tau) if math.isfinite(tau) else "-",
-                "passed" if check.passed else f"**failed**: {remedy}",
-                fmt(swing[j]), f"{100 * result.metrics['saturation_fraction'][j]:.0f} %",
+                case["label"] if j == 0 else "", d["joint"], fmt(d["a"]),
+                fmt(d["a"] * d["lambda"]), fmt(d["c"] + d["lambda"] + d["k"]), fmt(d["lhs"]),
+                fmt(d["rhs"]), "passed" if d["passed"] else "**failed**",
+                fmt(lambda_max) if lambda_max is not None else "none",
+                fmt(d["steady_max_error"]), f"{100 * d['saturation_fraction']:.0f} %",
+            ])  # fmt: skip
+    head = ["case", "joint", "a [V s^2/rad]", "a lambda", "c + lambda + k",
+            "(c + lambda + k)(k lambda + g)", "a g lambda", "check", "lambda_max",
+            "steady_max_error [rad, m]", "saturated"]  # fmt: skip
+    return md_table(head, rows, "llrrrrrlrrr")
+
+
+def baselines_table(baselines: list[dict]) -> str:
+    rows = []
+    for run in baselines:
+        for j, d in enumerate(run["joints"]):
+            tau = d["slowest_time_constant"]
+            remedy = d["summary"].split("; ")[-1] if not d["passed"] else ""
+            rows.append([
+                f"`{run['controller']}`" if j == 0 else "", d["joint"],
+                f"{d['spectral_radius']:.5f}", fmt(tau) if tau is not None else "-",
+                "passed" if d["passed"] else f"**failed**: {remedy}",
+                fmt(d["swing"]), f"{100 * d['saturation_fraction']:.0f} %",
             ])  # fmt: skip
     head = ["controller", "joint", "spectral radius", "slowest mode [s]", "check",
             "std of U steps, last 1 s [V]", "saturated"]  # fmt: skip
-    return md_table(head, rows, "llrrlrr"), time.perf_counter() - start
+    return md_table(head, rows, "llrrlrr")
+
+
+def render(data: dict) -> dict[str, str]:
+    g = data["cases"][-1]["joints"][-1]["g"]  # the last check's (equal in the shipped configs)
+    what = (
+        "The check `voltage-asmc validate` prints, with g = theta max|Psi|^2 + vartheta = "
+        f"{g:.5g} V/rad, and the runs of the three cases ({data['cases_wall_s']:.0f} s wall)."
+    )
+    cmd = "voltage-asmc simulate configs/scara.yaml --set plant.mass_scale=20"
+    check = check_table(data["cases"]) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    what = (
+        "The baselines' default gains on configs/scara.yaml, 6 s runs "
+        f"({data['baselines_wall_s']:.0f} s wall)."
+    )
+    cmd = 'voltage-asmc validate configs/scara.yaml --set "controller={type: vcs}"'
+    others = baselines_table(data["baselines"]) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    return {"stability_check.md": check, "stability_baselines.md": others}
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    text, wall, g = table(args.quick)
-    what = (
-        "The check `voltage-asmc validate` prints, with g = theta max|Psi|^2 + vartheta = "
-        f"{g:.5g} V/rad, and the runs of the three cases ({wall:.0f} s wall)."
-    )
-    cmd = "voltage-asmc simulate configs/scara.yaml --set plant.mass_scale=20"
-    write(args.out, "stability_check.md", text + "\n" + provenance(what, cmd, args.quick,
-                                                                   QUICK_NOTE))  # fmt: skip
-    text, wall = baselines(args.quick)
-    what = f"The baselines' default gains on configs/scara.yaml, 6 s runs ({wall:.0f} s wall)."
-    cmd = 'voltage-asmc validate configs/scara.yaml --set "controller={type: vcs}"'
-    write(args.out, "stability_baselines.md", text + "\n" + provenance(what, cmd, args.quick,
-                                                                       QUICK_NOTE))  # fmt: skip
-    return 0
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":

@@ -5,10 +5,12 @@
 Runs the two shipped sweeps through the command line and reads their ``sweep.csv``:
 
 * ``configs/sweep-disturbance.yaml`` (5 pulse amplitudes x 3 controllers), once with
-  ``--jobs 1`` and once with ``--jobs 2``: ``sweeps_disturbance.md`` (rms_error_steady
-  per controller and amplitude) and ``sweeps_throughput.md`` (wall time of both);
+  ``--jobs 1`` and once with ``--jobs 2``: ``sweeps_disturbance.md`` (per controller and
+  amplitude the disturbance peak error, and the steady RMS error outside the pulse's
+  response) and ``sweeps_throughput.md`` (wall time of both);
 * ``configs/montecarlo-scara.yaml`` (100 perturbed plants x 2 controllers, ``--jobs 2``):
-  ``sweeps_montecarlo.md``.
+  ``sweeps_montecarlo.md`` (the steady RMS error outside the pulse's response and the
+  peak voltage over the plants).
 
 ``--quick`` runs the same sweep files shortened: 3 s runs (steady window from 1 s, the
 pulse from 1 s to 1.5 s) and 3 Monte Carlo samples instead of 100.
@@ -16,13 +18,14 @@ pulse from 1 s to 1.5 s) and 3 Monte Carlo samples instead of 100.
 
 from __future__ import annotations
 
+import math
 import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import yaml
-from _common import ROOT, fmt, md_table, parser, provenance, run_cli, write
+from _common import ROOT, fmt, generator_main, md_table, provenance, run_cli
 
 DISTURBANCE = ROOT / "configs" / "sweep-disturbance.yaml"
 MONTECARLO = ROOT / "configs" / "montecarlo-scara.yaml"
@@ -34,6 +37,8 @@ QUICK_GRID = {
     "disturbance.start": [1.0],
     "disturbance.width": [0.5],
 }
+#: the joints the tables show, with their units (the SCARA: a revolute and the prismatic)
+SHOWN = (("joint1", "rad"), ("joint3", "m"))
 
 
 def sweep_file(path: Path, folder: Path, quick: bool) -> Path:
@@ -61,61 +66,140 @@ def run_sweep(path: Path, out: Path, jobs: int) -> tuple[list[dict[str, str]], f
     return rows, wall
 
 
-def _values(rows, key: str) -> np.ndarray:
-    return np.array([float(r[key]) for r in rows])
+def joints_of(rows: list[dict[str, str]]) -> list[str]:
+    """The joint names of sweep.csv's columns, in joint order."""
+    prefix = "steady_rms_error_"
+    return [k.removeprefix(prefix) for k in rows[0] if k.startswith(prefix)]
 
 
-def disturbance_table(rows: list[dict[str, str]]) -> str:
-    amplitudes = sorted({float(r["disturbance.amplitude"]) for r in rows})
-    controllers = list(dict.fromkeys(r["controller.type"] for r in rows))
-    table = []
-    for name in controllers:
-        cells = [name]
-        for a in amplitudes:
-            (row,) = [
-                r
+def per_joint_values(row: dict[str, str], metric: str, joints: list[str]) -> list[float | None]:
+    """``<metric>_<joint>`` of one row for each joint (None: the run cannot give it)."""
+    values = [float(row[f"{metric}_{j}"]) for j in joints]
+    return [v if math.isfinite(v) else None for v in values]
+
+
+def base_value(rows: list[dict[str, str]], key: str, base: dict) -> float:
+    """A config key of the runs: the swept value (the quick grid's) or the base config's."""
+    section, name = key.split(".")
+    return float(rows[0].get(key) or base[section][name])
+
+
+def measure(quick: bool, out: Path) -> dict:
+    """Both sweeps: per run its controller (and amplitude) and the metrics the tables
+    show, per joint; the wall times [s]; the duration and steady_after [s] of the runs."""
+    base = yaml.safe_load((DISTURBANCE.parent / "scara.yaml").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        dist = sweep_file(DISTURBANCE, folder, quick)
+        walls = {}
+        for jobs in (1, 2):
+            rows, walls[jobs] = run_sweep(dist, folder / f"dist-{jobs}", jobs)
+        joints = joints_of(rows)
+        disturbance = {
+            "joints": joints,
+            "runs": [
+                {
+                    "controller": r["controller.type"],
+                    "amplitude": float(r["disturbance.amplitude"]),
+                    "steady_rms_error": per_joint_values(r, "steady_rms_error", joints),
+                    "disturbance_peak_error": per_joint_values(r, "disturbance_peak_error", joints),
+                }
                 for r in rows
-                if r["controller.type"] == name and float(r["disturbance.amplitude"]) == a
-            ]
-            j1, j3 = float(row["rms_error_steady_joint1"]), float(row["rms_error_steady_joint3"])
-            cells.append(f"{fmt(j1)} / {fmt(j3)}")
-        table.append(cells)
-    head = ["pulse amplitude [V]", *(f"{a:g}" for a in amplitudes)]
-    return md_table(head, table) + (
-        "\nrms_error_steady per controller and pulse amplitude, joint1 [rad] / joint3 [m].\n"
+            ],
+            "wall_s": {str(jobs): wall for jobs, wall in walls.items()},
+            "duration_s": base_value(rows, "simulation.duration", base),
+            "steady_after_s": base_value(rows, "metrics.steady_after", base),
+        }
+
+        mc = sweep_file(MONTECARLO, folder, quick)
+        rows, wall = run_sweep(mc, folder / "mc", 2)
+        joints = joints_of(rows)
+        montecarlo = {
+            "joints": joints,
+            "runs": [
+                {
+                    "controller": r["controller.type"],
+                    "steady_rms_error": per_joint_values(r, "steady_rms_error", joints),
+                    "max_abs_voltage": per_joint_values(r, "max_abs_voltage", joints),
+                }
+                for r in rows
+            ],
+            "wall_s": wall,
+            "steady_after_s": base_value(rows, "metrics.steady_after", base),
+        }
+    return {"disturbance": disturbance, "montecarlo": montecarlo}
+
+
+def _num(value: float | None, digits: int = 3) -> str:
+    return "n/a" if value is None else fmt(value, digits)
+
+
+def steady_words(steady_after: float) -> str:
+    return f"t ≥ {steady_after:g} s outside the pulse's response"
+
+
+def disturbance_table(part: dict) -> str:
+    runs, joints = part["runs"], part["joints"]
+    shown = [joints.index(name) for name, _ in SHOWN]
+    units = " / ".join(f"{name} [{unit}]" for name, unit in SHOWN)
+    amplitudes = sorted({r["amplitude"] for r in runs})
+    controllers = list(dict.fromkeys(r["controller"] for r in runs))
+
+    def table(metric: str) -> str:
+        body = []
+        for name in controllers:
+            cells = [name]
+            for a in amplitudes:
+                (run,) = [r for r in runs if r["controller"] == name and r["amplitude"] == a]
+                cells.append(" / ".join(_num(run[metric][j]) for j in shown))
+            body.append(cells)
+        return md_table(["controller", *(f"{a:g} V pulse" for a in amplitudes)], body)
+
+    peak = table("disturbance_peak_error")
+    steady = table("steady_rms_error")
+    none = any(v is None for r in runs for v in r["disturbance_peak_error"])
+    note = " (n/a: no pulse acts)" if none else ""
+    return (
+        f"**Disturbance peak error**, the largest abs(e) in the pulse's response, {units}{note}:"
+        f"\n\n{peak}\n**Steady RMS error, {steady_words(part['steady_after_s'])}**, "
+        f"{units}:\n\n{steady}"
     )
 
 
-def montecarlo_table(rows: list[dict[str, str]]) -> str:
+def montecarlo_table(part: dict) -> str:
+    runs, joints = part["runs"], part["joints"]
+    (j1, u1), (j3, u3) = SHOWN
+    i1, i3 = joints.index(j1), joints.index(j3)
     table = []
-    for name in dict.fromkeys(r["controller.type"] for r in rows):
-        mine = [r for r in rows if r["controller.type"] == name]
-        e1 = _values(mine, "rms_error_steady_joint1")
-        e3 = _values(mine, "rms_error_steady_joint3")
-        u1 = _values(mine, "max_abs_voltage_joint1")
+    for name in dict.fromkeys(r["controller"] for r in runs):
+        mine = [r for r in runs if r["controller"] == name]
+        e1 = np.array([r["steady_rms_error"][i1] for r in mine], dtype=float)
+        e3 = np.array([r["steady_rms_error"][i3] for r in mine], dtype=float)
+        v1 = np.array([r["max_abs_voltage"][i1] for r in mine], dtype=float)
         table.append(
             [
                 name,
                 len(mine),
                 " / ".join(fmt(v, 4) for v in (e1.min(), np.median(e1), e1.max())),
                 " / ".join(fmt(v, 4) for v in (np.median(e3), e3.max())),
-                " / ".join(fmt(v) for v in (u1.min(), np.median(u1), u1.max())),
+                " / ".join(fmt(v) for v in (v1.min(), np.median(v1), v1.max())),
             ]
         )
     head = [
         "controller",
         "plants",
-        "rms_error_steady joint1 [rad] min / median / worst",
-        "joint3 [m] median / worst",
-        "max applied abs(U) joint1 [V] min / median / max",
+        f"steady RMS error, {steady_words(part['steady_after_s'])}, {j1} [{u1}] "
+        "min / median / worst",
+        f"{j3} [{u3}] median / worst",
+        f"max applied abs(U) {j1} [V] min / median / max",
     ]
     return md_table(head, table, "lrlll")
 
 
-def throughput_table(runs: int, duration: float, walls: dict[int, float]) -> str:
-    serial = walls[1]
+def throughput_table(runs: int, duration: float, walls: dict[str, float]) -> str:
+    serial = walls["1"]
     table = []
-    for jobs, wall in walls.items():
+    for jobs, wall in sorted(walls.items(), key=lambda item: int(item[0])):
         speedup = serial / wall
         table.append(
             [
@@ -123,7 +207,7 @@ def throughput_table(runs: int, duration: float, walls: dict[int, float]) -> str
                 f"{wall:.1f}",
                 f"{runs / wall * 60:.0f}",
                 f"{speedup:.2f}",
-                "-" if jobs == 1 else f"{100 * speedup / jobs:.0f} %",
+                "-" if jobs == "1" else f"{100 * speedup / int(jobs):.0f} %",
             ]
         )
     head = ["engine", "wall [s]", "runs/min", "speed-up", "scaling efficiency"]
@@ -134,35 +218,28 @@ def throughput_table(runs: int, duration: float, walls: dict[int, float]) -> str
     return md_table(head, table, "lrrrr") + note
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parser(__doc__.splitlines()[0]).parse_args(argv)
-    quick = args.quick
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        dist = sweep_file(DISTURBANCE, folder, quick)
-        walls = {}
-        for jobs in (1, 2):
-            rows, walls[jobs] = run_sweep(dist, folder / f"dist-{jobs}", jobs)
-        base = yaml.safe_load((DISTURBANCE.parent / "scara.yaml").read_text())
-        duration = float(rows[0].get("simulation.duration") or base["simulation"]["duration"])
-        cmd = "voltage-asmc sweep configs/sweep-disturbance.yaml --jobs 2"
-        what = f"{len(rows)} runs, {walls[2]:.0f} s wall with `--jobs 2`."
-        text = disturbance_table(rows) + "\n" + provenance(what, cmd, quick, QUICK_NOTE)
-        write(args.out, "sweeps_disturbance.md", text)
-        what = "The same sweep run serially and (`--jobs 2`) on two worker processes."
-        text = throughput_table(len(rows), duration, walls)
-        cmd = "voltage-asmc sweep configs/sweep-disturbance.yaml --jobs 1"
-        write(
-            args.out, "sweeps_throughput.md", text + "\n" + provenance(what, cmd, quick, QUICK_NOTE)
-        )
+def render(data: dict) -> dict[str, str]:
+    dist, mc = data["disturbance"], data["montecarlo"]
+    runs = len(dist["runs"])
+    cmd = "voltage-asmc sweep configs/sweep-disturbance.yaml --jobs 2"
+    what = f"{runs} runs, {dist['wall_s']['2']:.0f} s wall with `--jobs 2`."
+    disturbance = disturbance_table(dist) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    what = "The same sweep run serially and (`--jobs 2`) on two worker processes."
+    cmd = "voltage-asmc sweep configs/sweep-disturbance.yaml --jobs 1"
+    throughput = throughput_table(runs, dist["duration_s"], dist["wall_s"])
+    throughput += "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    cmd = "voltage-asmc sweep configs/montecarlo-scara.yaml --jobs 2"
+    what = f"{len(mc['runs'])} runs, 0 failed, {mc['wall_s']:.0f} s wall with `--jobs 2`."
+    montecarlo = montecarlo_table(mc) + "\n" + provenance(what, cmd, data, QUICK_NOTE)
+    return {
+        "sweeps_disturbance.md": disturbance,
+        "sweeps_throughput.md": throughput,
+        "sweeps_montecarlo.md": montecarlo,
+    }
 
-        mc = sweep_file(MONTECARLO, folder, quick)
-        rows, wall = run_sweep(mc, folder / "mc", 2)
-        cmd = "voltage-asmc sweep configs/montecarlo-scara.yaml --jobs 2"
-        what = f"{len(rows)} runs, 0 failed, {wall:.0f} s wall with `--jobs 2`."
-        text = montecarlo_table(rows) + "\n" + provenance(what, cmd, quick, QUICK_NOTE)
-        write(args.out, "sweeps_montecarlo.md", text)
-    return 0
+
+def main(argv: list[str] | None = None) -> int:
+    return generator_main(__doc__, measure, render, argv)
 
 
 if __name__ == "__main__":
