@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import json
 import shutil
+import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -329,3 +331,54 @@ def test_the_sweep_reports_when_whole(sweep_folder, tmp_path, capfd):
     shutil.copytree(sweep_folder, folder)
     code, _, err = run(["report", folder], capfd)
     assert code == 0, err
+
+
+@pytest.mark.slow  # a fresh interpreter, a 150 s run
+def test_a_report_reads_a_run_in_memory_that_does_not_grow_with_its_length(tmp_path):
+    """``voltage-asmc simulate`` writes report.html from the folder it wrote, checking
+    every member of timeseries.npz (read through, so the zip's CRC sees every byte) but
+    keeping only t: a 150 s SCARA run (its log spooled to disk, more than 100,000
+    samples) peaks within 25 MiB of a 28 s run (keeping its 54 logged numbers per sample
+    would add 150,000 x 54 x 8 B = 65 MB).
+    Neither scipy.linalg nor scipy.interpolate is imported for the default run
+    (together about 50 MiB; the stability check of a sampled law and the spline
+    references import them when used)."""
+    code = (
+        "import resource, sys, voltage_asmc as va\n"
+        "from voltage_asmc.cli import main\n"
+        "sys.argv = ['voltage-asmc', 'simulate', sys.argv[1], '--no-plots', '--no-html',\n"
+        "            '--set', 'simulation.duration=' + sys.argv[2], '--out', sys.argv[3]]\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,\n"
+        "      sorted(m for m in ('scipy.linalg', 'scipy.interpolate') if m in sys.modules))\n"
+    )
+    config = str(Path(__file__).parents[1] / "configs" / "scara.yaml")
+    peaks = {}
+    for duration in ("28", "150"):
+        out = subprocess.run(
+            [sys.executable, "-c", code, config, duration, str(tmp_path / duration)],
+            capture_output=True, text=True, check=True,
+        )  # fmt: skip
+        rss, imported = out.stdout.strip().splitlines()[-1].split(" ", 1)
+        assert imported == "[]", imported
+        assert (tmp_path / duration / "report.html").is_file()
+        peaks[duration] = float(rss)
+    assert peaks["150"] - peaks["28"] < 25, peaks
+
+
+def test_a_corrupted_byte_of_a_signal_is_refused_without_keeping_the_signals(run_folder, tmp_path):
+    """read_run(signals=False), the report's reader, still reads every member through:
+    one byte of U's data changed (the zip's CRC-32 no longer matches) is refused."""
+    folder = tmp_path / "run"
+    shutil.copytree(run_folder, folder)
+    path = folder / "timeseries.npz"
+    raw = bytearray(path.read_bytes())
+    with zipfile.ZipFile(path) as z:
+        u = z.getinfo("U.npy")
+    # the member's data: after its local header (30 bytes, name, extra), past the npy header
+    start = u.header_offset + 30 + len(u.filename) + len(u.extra) + 200
+    raw[start] ^= 0xFF
+    path.write_bytes(bytes(raw))
+    assert read_run(run_folder, signals=False).signals == {}
+    with pytest.raises(ResultError, match="timeseries.npz"):
+        read_run(folder, signals=False)

@@ -252,12 +252,37 @@ def _meta(path: Path, raw: Any) -> dict[str, Any]:
     return meta
 
 
+#: bytes read at a time when a member is checked without being kept
+_CHUNK = 1 << 22
+
+
+def _checked_member(zf: zipfile.ZipFile, key: str) -> np.ndarray:
+    """Member ``key`` of an npz read through to its end (the zip's CRC checks every byte)
+    without keeping it: a stand-in of its dtype and shape that holds no data (strides 0),
+    so that a run's folder is checked in memory that does not grow with its length."""
+    with zf.open(f"{key}.npy") as f:
+        version = np.lib.format.read_magic(f)
+        if version == (1, 0):
+            shape, _, dtype = np.lib.format.read_array_header_1_0(f)
+        else:
+            shape, _, dtype = np.lib.format.read_array_header_2_0(f)
+        if dtype.hasobject:
+            raise ValueError("Object arrays cannot be loaded when allow_pickle=False")
+        need, got = int(np.prod(shape)) * dtype.itemsize, 0
+        while chunk := f.read(_CHUNK):
+            got += len(chunk)
+    if got != need:
+        raise ValueError(f"member '{key}' holds {got} bytes of data, its header says {need}")
+    return np.lib.stride_tricks.as_strided(np.zeros(1, dtype), shape, (0,) * len(shape))
+
+
 def read_timeseries(
-    path: Path, complete: bool = True
+    path: Path, complete: bool = True, signals: bool = True
 ) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, Any]]:
     """A run's ``timeseries.npz``: (t, signals, meta), every array numeric, each signal
     of shape (N, ..., n) with N samples of increasing t (and, if ``complete``, every
-    signal of :data:`REQUIRED_SIGNALS`)."""
+    signal of :data:`REQUIRED_SIGNALS`). ``signals=False``: every member is checked the
+    same, but the signals are not kept (``{}``; a report needs t and the meta alone)."""
     if not path.is_file():
         raise _fail(path, "is missing; the folder is not a complete voltage-asmc result")
     if not zipfile.is_zipfile(path):  # else numpy's message speaks of pickled data
@@ -265,7 +290,8 @@ def read_timeseries(
                     "this file is not a zip archive)")  # fmt: skip
     try:
         with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
+            kept = set(z.files) if signals else {"t", "_meta"}
+            arrays = {k: z[k] if k in kept else _checked_member(z.zip, k) for k in z.files}
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
         reason = " ".join(str(exc).split()) or type(exc).__name__
         if "pickle" in reason:  # numpy's hint (allow_pickle) misleads: no result pickles
@@ -294,15 +320,17 @@ def read_timeseries(
         if arr.ndim < 2 or arr.shape[0] != len(t) or arr.shape[-1] != n:
             raise _fail(path, f"array '{key}' has shape {arr.shape}; it must be ({len(t)}, ..., "
                         f"{n}): as many samples as 't' and one column per joint")  # fmt: skip
-    return t.astype(float, copy=False), arrays, meta
+    return t.astype(float, copy=False), (arrays if signals else {}), meta
 
 
-def read_run(folder: str | Path, complete: bool | None = True) -> RunFiles:
+def read_run(folder: str | Path, complete: bool | None = True, signals: bool = True) -> RunFiles:
     """Every file of a run's folder, checked and consistent with each other.
 
     ``complete``: also every signal and metric of a simulated run (the report and the
     animation need them); ``None``: if ``config.yaml`` has a ``robot:`` section (a run
     of ``simulate``, ``compare`` or ``sweep``), not for a Result made by hand in Python.
+    ``signals=False``: the signals are checked but not kept (``RunFiles.signals`` is
+    empty), in memory that does not grow with the run's length.
 
     Raises:
         ResultError: naming the file at fault (or the folder) and what is wrong.
@@ -314,7 +342,7 @@ def read_run(folder: str | Path, complete: bool | None = True) -> RunFiles:
                     f"timeseries.npz)")  # fmt: skip
     if complete is None:
         complete = "robot" in read_yaml_mapping(folder / "config.yaml")
-    t, signals, meta = read_timeseries(folder / "timeseries.npz", complete)
+    t, arrays, meta = read_timeseries(folder / "timeseries.npz", complete, signals)
     joints = meta["joint_names"]
     config = read_config_file(folder / "config.yaml", complete)
     named = (config.get("robot") or {}).get("joints")
@@ -323,4 +351,4 @@ def read_run(folder: str | Path, complete: bool | None = True) -> RunFiles:
                           f"the files are of different runs", "robot.joints",
                           folder / "config.yaml")  # fmt: skip
     metrics = read_metrics(folder / "metrics.json", joints, complete)
-    return RunFiles(config, metrics, t, signals, meta)
+    return RunFiles(config, metrics, t, arrays, meta)

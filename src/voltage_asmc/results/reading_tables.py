@@ -61,7 +61,7 @@ def read_comparison(folder: str | Path) -> list[dict[str, str]]:
         if not sub.is_dir():
             raise _fail(sub, f"is missing: comparison.csv lists controller '{name}', whose "
                         f"result folder is gone; run compare again")  # fmt: skip
-        joints = read_run(sub).meta["joint_names"]
+        joints = read_run(sub, signals=False).meta["joint_names"]
         listed = [r["joint"] for r in rows if r["controller"] == name]
         if listed != joints:
             raise _fail(path, f"lists joints {echo(listed)} for '{name}', whose run has {joints}")

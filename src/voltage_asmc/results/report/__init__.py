@@ -63,7 +63,7 @@ def _figures_section(urls: dict[str, str] | None, wide: tuple[str, ...] = ()) ->
 def run_html(folder: str | Path, figures: bool = True) -> str:
     """The report of one run folder (``figures=False``: without figures)."""
     folder = Path(folder)
-    files = read_run(folder)  # every file checked: a damaged one is refused, named
+    files = read_run(folder, signals=False)  # every file checked: a damaged one is refused
     config, metrics = files.config, files.metrics
     controller = str(metrics.get("controller") or (config.get("controller") or {}).get("type"))
     robot = (config.get("robot") or {}).get("example_robot_data") or Path(
@@ -106,7 +106,7 @@ def compare_html(folder: str | Path, figures: bool = True) -> str:
     folder = Path(folder)
     rows = read_comparison(folder)  # the table and every controller's folder checked
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
-    first = read_run(folder / controllers[0])
+    first = read_run(folder / controllers[0], signals=False)
     config, metrics = first.config, first.metrics
     setup = setup_table(config, metrics, controllers[0])
     setup.rows = [r for r in setup.rows if r[0] not in ("controller", "gains", "run")]

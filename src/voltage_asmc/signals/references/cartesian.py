@@ -20,7 +20,6 @@ from typing import ClassVar, Literal
 import numpy as np
 import pinocchio as pin
 from pydantic import Field, model_validator
-from scipy.interpolate import CubicSpline
 
 from ...config.fields import (
     FieldValueError,
@@ -258,6 +257,8 @@ def _resolve(task, path, t, posture, frame, file):
         inverses.append((pinv, N))
     # the null-space rates z1, z2: those of the samples' own motion (zero if n = m)
     redundant = n > m
+    from scipy.interpolate import CubicSpline  # on use: scipy.interpolate is 23 MiB
+
     z1 = CubicSpline(t, q, axis=0)(t, 1) if redundant else np.zeros_like(q)
     v = np.array([ik.velocity(*inverses[k], xd[k], z1[k]) for k in range(len(t))])
     z2 = CubicSpline(t, v, axis=0)(t, 1) if redundant else np.zeros_like(q)

@@ -19,7 +19,6 @@ from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field
-from scipy.interpolate import CubicSpline, UnivariateSpline
 
 from ...config.fields import NonNegative, Section
 from ...errors import ConfigError
@@ -52,6 +51,8 @@ class FileTrajectory(Section):
 def smoothed(t: np.ndarray, q: np.ndarray, tolerance: float) -> tuple[np.ndarray, ...]:
     """q, q_dot, q_ddot at the samples from a quintic smoothing spline per joint with
     sum of squared residuals <= len(t) tolerance^2."""
+    from scipy.interpolate import UnivariateSpline  # on use: scipy.interpolate is 23 MiB
+
     out = np.empty((3, *q.shape))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # FITPACK's notes on s; the residual is checked
@@ -79,6 +80,8 @@ class Recorded(QuinticHermite):
         if v is None:
             q, v, a = smoothed(t, q, tolerance)
         elif a is None:
+            from scipy.interpolate import CubicSpline  # on use: 23 MiB
+
             a = CubicSpline(t, v, axis=0)(t, 1)
         return cls(t, q, v, a)
 

@@ -19,7 +19,6 @@ from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
-from scipy.interpolate import CubicSpline, PPoly
 
 from ...config.fields import FieldValueError, NonNegative, PerJoint, Section, per_joint
 from ...errors import ConfigError
@@ -74,6 +73,8 @@ class Spline:
     def __init__(self, times: np.ndarray, points: np.ndarray, v0: np.ndarray, v1: np.ndarray):
         self.times = np.asarray(times, dtype=float)
         self.points = np.asarray(points, dtype=float)  # (K, n)
+        from scipy.interpolate import CubicSpline  # on use: scipy.interpolate is 23 MiB
+
         self.spline = CubicSpline(self.times, self.points, axis=0, bc_type=((1, v0), (1, v1)))
         self._rates = [self.spline.derivative(k) for k in (1, 2, 3)]
 
@@ -125,6 +126,8 @@ class Spline:
         lo, hi = self.points.min(axis=0), self.points.max(axis=0)
         velocity = self._rates[0]
         for j in range(self.points.shape[1]):
+            from scipy.interpolate import PPoly  # on use: scipy.interpolate is 23 MiB
+
             roots = PPoly(velocity.c[:, :, j], velocity.x).roots(extrapolate=False)
             roots = roots[np.isfinite(roots)]
             if roots.size:

@@ -23,7 +23,6 @@ from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.interpolate import CubicSpline
 
 from .quintic import quintic_law
 
@@ -95,6 +94,8 @@ def circle_path(p0, radius: float, n, d, turns: float, law) -> TaskPath:
 def waypoints_path(p0, points: np.ndarray, times: np.ndarray) -> TaskPath:
     knots = np.concatenate([[0.0], times])
     values = np.vstack([p0, p0 + points])
+    from scipy.interpolate import CubicSpline  # on use: scipy.interpolate is 23 MiB
+
     spline = CubicSpline(knots, values, axis=0, bc_type="clamped")
     first, second = spline.derivative(1), spline.derivative(2)
 

@@ -24,7 +24,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm
 
 
 @dataclass(frozen=True)
@@ -47,6 +46,8 @@ class JointMotor:
     def held(self, h: float) -> tuple[np.ndarray, np.ndarray]:
         """(Phi, Gam): x_{k+1} = Phi x_k + Gam U_k with U held for h [s] (exact)."""
         A, B = self.continuous()
+        from scipy.linalg import expm  # only when a sampled law is checked: 28 MiB
+
         E = expm(np.block([[A, B[:, None]], [np.zeros((1, 4))]]) * h)
         return E[:3, :3], E[:3, 3]
 
