@@ -21,6 +21,7 @@ def generator(name: str):
         sys.path.insert(0, str(GEN))
     spec = importlib.util.spec_from_file_location(f"docs_gen_{name}", GEN / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # a dataclass of the generator looks its module up
     spec.loader.exec_module(module)
     return module
 
@@ -103,6 +104,7 @@ def test_comparison_generator_quick_run(tmp_path):
     from voltage_asmc.results.metrics import REPORTED
 
     generator("comparison").main(["--quick", "--out", str(tmp_path)])
+    assert_committed_shape("comparison", tmp_path)
     table = (tmp_path / "comparison_scara.md").read_text()
     assert "| metric, joint | asmc | smc | dsmc |" in table
     rows = [ln for ln in table.splitlines() if re.match(r"\| \w+, joint\d( \[.*\])? \|", ln)]
@@ -203,6 +205,7 @@ def test_sampling_generator_reads_a_sweep_table():
 def test_stability_generator_quick_run(tmp_path):
     """The check table: the mass x 20 SCARA's joint 1 fails, every other row passes."""
     generator("stability").main(["--quick", "--out", str(tmp_path)])
+    assert_committed_shape("stability", tmp_path)
     rows = [ln for ln in (tmp_path / "stability_check.md").read_text().splitlines()
             if re.match(r"\| [^|]*\| joint\d", ln)]  # fmt: skip
     assert len(rows) == 9
@@ -216,6 +219,7 @@ def test_benchmark_generator_quick_run(tmp_path):
     import yaml
 
     generator("benchmark").main(["--quick", "--out", str(tmp_path / "gen")])
+    assert_committed_shape("benchmark", tmp_path / "gen")
     spec = yaml.safe_load((ROOT / "configs" / "benchmark.yaml").read_text())
     table = (tmp_path / "gen" / "benchmark_leaderboard.md").read_text()
     for scenario in spec["scenarios"]:
@@ -232,6 +236,7 @@ def test_drive_generator_quick_run(tmp_path):
     """The drive effects' table: one row per scenario and controller, the elastic rows
     with the deflection, the hot-motor rows with R(T)/R_20 >= 1.3."""
     generator("drive").main(["--quick", "--out", str(tmp_path)])
+    assert_committed_shape("drive", tmp_path)
     table = (tmp_path / "beyond_drive.md").read_text()
     rows = [line.split("|")[1:-1] for line in table.splitlines() if line.startswith("| ")]
     rows = [[c.strip() for c in r] for r in rows[1:] if r[0].strip() != "---"]
@@ -252,6 +257,7 @@ def test_references_generator_quick_run(tmp_path):
     """A real (shortened) run of both shipped reference configs: one row each, the
     feasibility voltage below U_max, and for the circle the tool's distance in mm."""
     generator("references").main(["--quick", "--out", str(tmp_path)])
+    assert_committed_shape("references", tmp_path)
     table = (tmp_path / "references.md").read_text()
     rows = {line.split("|")[1].strip(): line.split("|") for line in table.splitlines()
             if line.startswith("| `configs/")}  # fmt: skip
