@@ -5,7 +5,8 @@
 Runs the command into a temporary folder and writes ``simulate_output.md``: the table it
 prints and the files it writes with their sizes; and (not with ``--quick``) the run's
 ``figures/errors.png`` as ``scara_errors.png`` beside the fragments' folder (``docs/``,
-the picture of the home page). ``--quick`` simulates 3 s.
+the picture of the home page). ``--quick`` simulates 3 s, the steady window from 1 s
+and the pulse at 1.5 s to 2 s, so that it writes every file the full run writes.
 """
 
 from __future__ import annotations
@@ -26,7 +27,9 @@ def size(n: int) -> str:
 
 def measure(quick: bool, out: Path) -> dict:
     """Run the command; what it printed, the files it wrote {path: bytes}, its wall [s]."""
-    extra = ["--set", "simulation.duration=3"] if quick else []
+    short = ["simulation.duration=3", "metrics.steady_after=1", "disturbance.start=1.5",
+             "disturbance.width=0.5"]  # fmt: skip
+    extra = [x for o in short for x in ("--set", o)] if quick else []
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / "scara"
         cmd = [sys.executable, "-m", "voltage_asmc.cli", "simulate", "configs/scara.yaml"]
@@ -56,7 +59,8 @@ def render(data: dict) -> dict[str, str]:
         f"The output of the command, {data['wall_s']:.0f} s wall (the wall time in the "
         "table's title is the simulation loop alone)."
     )
-    return {"simulate_output.md": text + provenance(what, shown, data, "3 s run")}
+    note = "a 3 s run, the pulse at 1.5 s"
+    return {"simulate_output.md": text + provenance(what, shown, data, note)}
 
 
 def main(argv: list[str] | None = None) -> int:
