@@ -150,5 +150,7 @@ def test_sweep_command_batch_size(tmp_path, base, capsys):
     for serial, batched in zip(rows["1"], rows["3"], strict=True):
         assert batched["status"] == serial["status"] == "ok"
         for key in (k for k in serial if k.endswith(("_joint1", "_joint2", "_joint3"))):
-            assert float(batched[key]) == pytest.approx(float(serial[key]), rel=1e-12), key
+            assert float(batched[key]) == pytest.approx(
+                float(serial[key]), rel=1e-12, nan_ok=True
+            ), key  # n/a (an empty cell, NaN) in both, or the same number
     assert main(["sweep", str(tmp_path / "sweep.yaml"), "--batch-size", "0"]) == 2

@@ -12,6 +12,7 @@ import contextlib
 import csv
 import io
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -144,7 +145,11 @@ def test_csv_has_one_row_per_controller_and_joint_with_the_metrics(scara_compare
         saved = json.loads((scara_compare["folder"] / name / "metrics.json").read_text())
         for i, joint in enumerate(JOINTS):
             for key in METRICS:
-                assert scara_compare["table"][(name, joint)][key] == saved[key][i]
+                got, want = scara_compare["table"][(name, joint)][key], saved[key][i]
+                if want is None:  # n/a (null in metrics.json): NaN in the table
+                    assert math.isnan(got), (name, joint, key)
+                else:
+                    assert got == want, (name, joint, key)
 
 
 @pytest.mark.slow
