@@ -134,13 +134,16 @@ def md_table(header: Sequence[str], rows: Iterable[Sequence[object]], align: str
     return "\n".join(lines) + "\n"
 
 
-def fmt(x: float, digits: int = 3) -> str:
+def fmt(x: float | None, digits: int = 3) -> str:
     """``x`` to ``digits`` significant digits: plain from 0.01 up to 10**digits, else
-    scientific without padding (6.8e-5, 9.7e3)."""
+    scientific without padding (6.8e-5, 9.7e3); "n/a" for NaN or None (a metric the run
+    cannot give, as :func:`joint_values` stores it)."""
+    if x is None:
+        return "n/a"
     x = float(x)
     if x == 0:
         return "0"
-    if math.isnan(x):  # a metric the run cannot give
+    if math.isnan(x):
         return "n/a"
     if 1e-2 <= abs(x) < 10**digits:
         return f"{x:.{digits}g}"
@@ -148,9 +151,15 @@ def fmt(x: float, digits: int = 3) -> str:
     return f"{mant}e{int(exp)}"
 
 
-def per_joint(values: Sequence[float], digits: int = 3) -> str:
-    """'a / b / c' for per-joint values."""
+def per_joint(values: Sequence[float | None], digits: int = 3) -> str:
+    """'a / b / c' for per-joint values (None or NaN: n/a)."""
     return " / ".join(fmt(v, digits) for v in values)
+
+
+def joint_values(x: Iterable[float]) -> list[float | None]:
+    """Per-joint values as data: floats, None where not finite (a metric the run cannot
+    give), so that the stored JSON holds no NaN."""
+    return [float(v) if math.isfinite(v) else None for v in map(float, x)]
 
 
 def plain(data: object) -> object:

@@ -12,7 +12,6 @@ Each table is a set of ``voltage_asmc.simulate`` runs of configs/scara.yaml with
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 import timeit
@@ -20,7 +19,15 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, generator_main, md_table, per_joint, provenance
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    generator_main,
+    joint_values,
+    md_table,
+    per_joint,
+    provenance,
+)
 
 ensure_src_on_path()
 
@@ -45,19 +52,9 @@ def command(overrides: Sequence[str], config: str = "configs/scara.yaml") -> str
     return f"voltage-asmc simulate {config} {sets}".strip()
 
 
-def values(x: Sequence[float]) -> list[float | None]:
-    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
-    return [None if math.isnan(v) else float(v) for v in x]
-
-
 def metrics(result: va.Result, *keys: str) -> dict[str, list[float | None]]:
     """{key: per-joint values} of the run's metrics ``keys``."""
-    return {key: values(result.metrics[key]) for key in keys}
-
-
-def shown(x: Sequence[float | None], digits: int = 3) -> str:
-    """'a / b / c' of per-joint values (None: n/a)."""
-    return per_joint([math.nan if v is None else v for v in x], digits)
+    return {key: joint_values(result.metrics[key]) for key in keys}
 
 
 # ------------------------------------------------------------------ bases
@@ -95,9 +92,9 @@ def render_bases(data: dict) -> str:
     rows = [
         [
             r["label"],
-            shown(r["steady_rms_error"]),
-            shown(r["rms_voltage"]),
-            shown(r["chattering"]),
+            per_joint(r["steady_rms_error"]),
+            per_joint(r["rms_voltage"]),
+            per_joint(r["chattering"]),
             f"{r['basis_cost_us']:.1f}",
         ]
         for r in data["rows"]
@@ -125,9 +122,9 @@ def render_terms(data: dict) -> str:
     rows = [
         [
             f"{r['terms']}" + (" (default)" if r["default"] else ""),
-            shown(r["steady_rms_error"]),
-            shown(r["steady_max_error"]),
-            shown(r["chattering"]),
+            per_joint(r["steady_rms_error"]),
+            per_joint(r["steady_max_error"]),
+            per_joint(r["chattering"]),
         ]
         for r in data["rows"]
     ]
@@ -160,7 +157,7 @@ def measure_switching(quick: bool) -> dict:
 
 def render_switching(data: dict) -> str:
     rows = [
-        [r["label"], shown(r["chattering"], 2), shown(r["steady_rms_error"], 2)]
+        [r["label"], per_joint(r["chattering"], 2), per_joint(r["steady_rms_error"], 2)]
         for r in data["rows"]
     ]
     head = ["SMC switching", "chattering [V/s] joint1 / 2 / 3", "steady_rms_error joint1 / 2 / 3"]
@@ -177,7 +174,7 @@ def velocity_error(result: va.Result, after: float) -> list[float | None]:
         return []
     late = result.t >= after
     diff = result["q_dot_meas"][late] - result["q_dot"][late]
-    return values(np.sqrt(np.mean(diff**2, axis=0)))
+    return joint_values(np.sqrt(np.mean(diff**2, axis=0)))
 
 
 COARSE = ["sensors.counts_per_rev=4096", "sensors.metres_per_count=1e-5"]
@@ -216,10 +213,10 @@ def render_sensors(data: dict) -> str:
     rows = [
         [
             r["label"],
-            shown(r["steady_rms_error"]),
-            shown(r["rms_voltage"]),
-            shown(r["chattering"], 2),
-            shown(r["velocity_error"], 2) if r["velocity_error"] else "0",
+            per_joint(r["steady_rms_error"]),
+            per_joint(r["rms_voltage"]),
+            per_joint(r["chattering"], 2),
+            per_joint(r["velocity_error"], 2) if r["velocity_error"] else "0",
         ]
         for r in data["rows"]
     ]
@@ -241,9 +238,9 @@ def after_event(result: va.Result, t0: float) -> dict[str, list[float | None]]:
     late = result.t >= t0
     e = np.abs(result["q_d"][late] - result["q"][late])
     return {
-        "rms_error": values(np.sqrt(np.mean(e**2, axis=0))),
-        "max_abs_error": values(np.max(e, axis=0)),
-        "max_abs_voltage": values(np.max(np.abs(result["U"][late]), axis=0)),
+        "rms_error": joint_values(np.sqrt(np.mean(e**2, axis=0))),
+        "max_abs_error": joint_values(np.max(e, axis=0)),
+        "max_abs_voltage": joint_values(np.max(np.abs(result["U"][late]), axis=0)),
     }
 
 
@@ -262,7 +259,7 @@ def measure_payload(quick: bool) -> dict:
 
 def render_payload(data: dict) -> str:
     keys = ("rms_error", "max_abs_error", "max_abs_voltage")
-    rows = [[r["controller"], r["plant"], *(shown(r[k]) for k in keys)] for r in data["rows"]]
+    rows = [[r["controller"], r["plant"], *(per_joint(r[k]) for k in keys)] for r in data["rows"]]
     head = [
         "controller",
         "plant",
@@ -310,15 +307,15 @@ def render_delay(data: dict) -> str:
     rows = []
     for r in data["rows"]:
         sat = r["saturation_fraction"]
-        voltage = shown(r["rms_voltage"])
+        voltage = per_joint(r["rms_voltage"])
         if any(sat):
             voltage += (
                 " (saturated " + " / ".join(f"{100 * s:.0f}" for s in sat) + " % of the time)"
             )
         seconds = r["input_delay_s"]
         label = "0" if seconds == 0 else f"{seconds * 1e3:g} ms"
-        steady = shown(r["steady_rms_error"])
-        rows.append([r["controller"], label, steady, voltage, shown(r["chattering"], 2)])
+        steady = per_joint(r["steady_rms_error"])
+        rows.append([r["controller"], label, steady, voltage, per_joint(r["chattering"], 2)])
     head = [
         "controller",
         "input_delay",

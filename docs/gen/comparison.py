@@ -23,7 +23,15 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    fmt,
+    generator_main,
+    joint_values,
+    md_table,
+    provenance,
+)
 
 ensure_src_on_path()
 
@@ -52,11 +60,6 @@ def run_compare(config: str, out: Path, quick: bool) -> str:
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({done.returncode}):\n{done.stderr}")
     return done.stdout
-
-
-def _values(values) -> list[float | None]:
-    """Per-joint floats for the data, None for NaN (a metric the run cannot give)."""
-    return [None if np.isnan(v) else float(v) for v in np.asarray(values, dtype=float)]
 
 
 def _array(values: list[float | None]) -> np.ndarray:
@@ -132,7 +135,7 @@ def study(config: str, quick: bool) -> tuple[str, dict[str, va.Result], float]:
 
 def metrics_of(runs: dict[str, va.Result]) -> dict[str, dict[str, list[float | None]]]:
     """{controller: {metric: per-joint values}} of the metrics in CLAIMED."""
-    return {n: {k: _values(runs[n].metrics[k]) for k in CLAIMED} for n in NAMES}
+    return {n: {k: joint_values(runs[n].metrics[k]) for k in CLAIMED} for n in NAMES}
 
 
 def measure(quick: bool, out: Path) -> dict:

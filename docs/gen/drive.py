@@ -11,18 +11,25 @@ mode at 14 Hz), ``stiction`` and ``hot-motor`` (R 30 % above R_20 all run). Writ
 
 from __future__ import annotations
 
-import math
 import sys
 import time
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, generator_main, md_table, per_joint, provenance
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    generator_main,
+    joint_values,
+    md_table,
+    per_joint,
+    provenance,
+)
 
 ensure_src_on_path()
 
 import voltage_asmc as va  # noqa: E402
+from voltage_asmc.config.drive import COPPER_ALPHA  # noqa: E402
 
 SCARA = ROOT / "configs" / "scara.yaml"
 QUICK = ["simulation.duration=3", "metrics.steady_after=1"]
@@ -41,22 +48,13 @@ SCENARIOS = {
 }
 
 
-def values(x: Sequence[float]) -> list[float | None]:
-    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
-    return [None if math.isnan(v) else float(v) for v in x]
-
-
-def shown(x: Sequence[float | None], digits: int = 3) -> str:
-    return per_joint([math.nan if v is None else v for v in x], digits)
-
-
 def effect(result: va.Result) -> tuple[str, list[float | None]]:
     """("deflection", max |theta - q|) (elastic), or ("resistance", R(T)/R_20 at the
     end) (hot), or ("", [])."""
     if "theta" in result.signals:
-        return "deflection", values(np.abs(result["theta"] - result["q"]).max(axis=0))
+        return "deflection", joint_values(np.abs(result["theta"] - result["q"]).max(axis=0))
     if "T" in result.signals:
-        return "resistance", values(1.0 + 0.00393 * (result["T"][-1] - 20.0))
+        return "resistance", joint_values(1.0 + COPPER_ALPHA * (result["T"][-1] - 20.0))
     return "", []
 
 
@@ -74,9 +72,9 @@ def measure(quick: bool, out: Path) -> dict:
                 {
                     "scenario": scenario,
                     "controller": name,
-                    "steady_rms_error": values(met["steady_rms_error"]),
-                    "disturbance_peak_error": values(met["disturbance_peak_error"]),
-                    "saturation_fraction": values(met["saturation_fraction"]),
+                    "steady_rms_error": joint_values(met["steady_rms_error"]),
+                    "disturbance_peak_error": joint_values(met["disturbance_peak_error"]),
+                    "saturation_fraction": joint_values(met["saturation_fraction"]),
                     "effect": kind,
                     "effect_values": effects,
                 }
@@ -89,7 +87,7 @@ def measure(quick: bool, out: Path) -> dict:
 def effect_column(row: dict) -> str:
     """max |theta - q| (elastic), or R(T)/R_20 at the end (hot), or '-'."""
     digits = {"deflection": 3, "resistance": 4}.get(row["effect"])
-    return shown(row["effect_values"], digits) if digits else "-"
+    return per_joint(row["effect_values"], digits) if digits else "-"
 
 
 def render(data: dict) -> dict[str, str]:
@@ -97,9 +95,9 @@ def render(data: dict) -> dict[str, str]:
         [
             r["scenario"],
             r["controller"],
-            shown(r["steady_rms_error"]),
-            shown(r["disturbance_peak_error"]),
-            shown(r["saturation_fraction"], 2),
+            per_joint(r["steady_rms_error"]),
+            per_joint(r["disturbance_peak_error"]),
+            per_joint(r["saturation_fraction"], 2),
             effect_column(r),
         ]
         for r in data["rows"]

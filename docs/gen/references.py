@@ -16,14 +16,21 @@ distance from the path asked for.
 
 from __future__ import annotations
 
-import math
 import sys
 import time
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, per_joint, provenance
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    fmt,
+    generator_main,
+    joint_values,
+    md_table,
+    per_joint,
+    provenance,
+)
 
 ensure_src_on_path()
 
@@ -31,15 +38,6 @@ import voltage_asmc as va  # noqa: E402
 
 CONFIGS = ["scara.yaml", "scara-ptp.yaml", "ur5-circle.yaml"]
 QUICK = ["simulation.duration=3", "metrics.steady_after=1"]
-
-
-def values(x: Sequence[float]) -> list[float | None]:
-    """Per-joint values as data: NaN (a metric the run cannot give) becomes None."""
-    return [None if math.isnan(v) else float(v) for v in x]
-
-
-def shown(x: Sequence[float | None], digits: int = 3) -> str:
-    return per_joint([math.nan if v is None else v for v in x], digits)
 
 
 def run(name: str, quick: bool) -> dict:
@@ -59,8 +57,8 @@ def run(name: str, quick: bool) -> dict:
         "peak_back_emf_V": float(emf.details["peak_back_emf_V"][worst]),
         "U_max_V": float(emf.details["U_max_V"][worst]),
         "worst_joint": emf.details["joints"][worst],
-        "rms_error": values(m["rms_error"]),
-        "steady_max_error": values(m["steady_max_error"]),
+        "rms_error": joint_values(m["rms_error"]),
+        "steady_max_error": joint_values(m["steady_max_error"]),
         "task_frame": m["task_frame"] if task else "",
         "task_error_rms_m": float(m["task_error_rms_m"]) if task else None,
         "task_error_max_m": float(m["task_error_max_m"]) if task else None,
@@ -85,8 +83,8 @@ def row(r: dict) -> list[str]:
         f"`configs/{r['config']}`",
         r["type"],
         f"{fmt(r['peak_back_emf_V'])} V of {fmt(r['U_max_V'])} V ({r['worst_joint']})",
-        shown(r["rms_error"]),
-        shown(r["steady_max_error"]),
+        per_joint(r["rms_error"]),
+        per_joint(r["steady_max_error"]),
         task,
         f"{r['build_wall_s']:.1f} / {r['run_wall_s']:.1f}",
     ]

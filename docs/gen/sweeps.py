@@ -130,10 +130,6 @@ def measure(quick: bool, out: Path) -> dict:
     return {"disturbance": disturbance, "montecarlo": montecarlo}
 
 
-def _num(value: float | None, digits: int = 3) -> str:
-    return "n/a" if value is None else fmt(value, digits)
-
-
 def steady_words(steady_after: float) -> str:
     return f"t ≥ {steady_after:g} s outside the pulse's response"
 
@@ -151,7 +147,7 @@ def disturbance_table(part: dict) -> str:
             cells = [name]
             for a in amplitudes:
                 (run,) = [r for r in runs if r["controller"] == name and r["amplitude"] == a]
-                cells.append(" / ".join(_num(run[metric][j]) for j in shown))
+                cells.append(" / ".join(fmt(run[metric][j]) for j in shown))
             body.append(cells)
         return md_table(["controller", *(f"{a:g} V pulse" for a in amplitudes)], body)
 

@@ -20,7 +20,16 @@ import tempfile
 from pathlib import Path
 
 import yaml
-from _common import ROOT, ensure_src_on_path, fmt, generator_main, md_table, provenance, run_cli
+from _common import (
+    ROOT,
+    ensure_src_on_path,
+    fmt,
+    generator_main,
+    joint_values,
+    md_table,
+    provenance,
+    run_cli,
+)
 
 ensure_src_on_path()
 
@@ -93,10 +102,7 @@ def trials_of(rows: list[dict[str, str]], keys: list[str]) -> list[dict]:
 
 def result_metrics(result: va.Result) -> dict[str, list[float | None]]:
     """The metrics of :data:`CHECKED` of a run, per joint (None: not available)."""
-    return {
-        key: [v if math.isfinite(v) else None for v in map(float, result.metrics[key])]
-        for key in CHECKED
-    }
+    return {key: joint_values(result.metrics[key]) for key in CHECKED}
 
 
 def measure(quick: bool, out: Path) -> dict:
@@ -132,10 +138,6 @@ def best_trial(trials: list[dict]) -> dict:
     return min(ok, key=lambda t: (t["cost"], t["number"]))
 
 
-def _num(value: float | None, digits: int = 3) -> str:
-    return "n/a" if value is None else fmt(value, digits)
-
-
 def study_table(keys: list[str], trials: list[dict], serial: list[dict]) -> str:
     base = next(t for t in trials if t["baseline"])
     best = best_trial(trials)
@@ -144,8 +146,8 @@ def study_table(keys: list[str], trials: list[dict], serial: list[dict]) -> str:
 
     def line(label: str, trial: dict) -> list[str]:
         cells = [label, str(trial["number"]), *(f"{g:.4g}" for g in trial["gains"])]
-        cells += [_num(trial[term]) for term in TERMS]
-        cost = _num(trial["cost"], 4)
+        cells += [fmt(trial[term]) for term in TERMS]
+        cost = fmt(trial["cost"], 4)
         return cells + [f"**{cost}**" if trial is best else cost]
 
     table = [line("the config's own (baseline)", base)]
@@ -161,7 +163,7 @@ def study_table(keys: list[str], trials: list[dict], serial: list[dict]) -> str:
 
 def check_table(check: dict) -> str:
     def joints(values: list[float | None]) -> str:
-        return " / ".join(_num(v) for v in values)
+        return " / ".join(fmt(v) for v in values)
 
     rows = []
     for label, key in (("the paper's", "paper"), ("tuned (best.yaml)", "tuned")):

@@ -122,7 +122,7 @@ def _recovery(
             displaced[k] |= outside.any(axis=0)
             rows = np.where(outside, np.arange(a, b)[:, None], -1).max(axis=0)
             np.maximum(last_out, rows, out=last_out)
-        first_in = np.maximum(last_out + 1, lo)
+        first_in = last_out + 1  # >= lo: last_out starts at lo - 1
         ok = first_in < hi  # back within the band at a sample before the next episode
         out[k, ok] = t[first_in[ok]]
     return out, displaced
